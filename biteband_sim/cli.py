@@ -2,7 +2,7 @@
 
 Subcommands:
 
-    biteband attempt --food NAME --action ACTION [--seed N] [--json] [--record FILE.rrd]
+    biteband attempt --food NAME --action ACTION [--seed N] [--background NAME] [--json] [--record FILE.rrd]
     biteband tune ...            (see ``biteband_sim.bandit.cli``)
     biteband success-table ...   (see ``biteband_sim.evaluation.cli``)
     biteband stress ...          (see ``biteband_sim.evaluation.cli``)
@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 from biteband_sim.actions import ACTIONS, parse_action
 from biteband_sim.errors import BitebandError, OutputPathError
 from biteband_sim.foods import FOOD_NAMES, get_food
+from biteband_sim.scene.background import BACKGROUNDS, check_background
 
 if TYPE_CHECKING:
     from biteband_sim.runner.simulator import AttemptRecord, Simulator
@@ -92,6 +93,12 @@ def _register_attempt(subparsers: argparse._SubParsersAction) -> None:  # type: 
     )
     p.add_argument("--seed", type=int, default=0, help="seed of every random choice (default %(default)s)")
     p.add_argument(
+        "--background",
+        default="isolated",
+        metavar="NAME",
+        help=f"what surrounds the item: {', '.join(BACKGROUNDS)} (default %(default)s)",
+    )
+    p.add_argument(
         "--json", action="store_true", help="print one JSON object (the attempt record) on stdout"
     )
     p.add_argument(
@@ -133,6 +140,7 @@ def _run_attempt(args: argparse.Namespace) -> int:
     try:
         get_food(args.food)
         action = parse_action(args.action)
+        check_background(args.background)
         record_path = None
         if args.record is not None:
             from biteband_sim.recording import check_rrd_path  # no rerun import: cheap
@@ -141,7 +149,7 @@ def _run_attempt(args: argparse.Namespace) -> int:
 
         from biteband_sim.runner.simulator import Simulator  # mujoco, mink: only now
 
-        sim = Simulator(args.food, args.seed)
+        sim = Simulator(args.food, args.seed, background=args.background)
         if record_path is None:
             record = sim.attempt(action)
         else:

@@ -96,7 +96,7 @@ def test_action_accepts_a_name_or_an_id(action, monkeypatch, capsys):
     seen = []
 
     class FakeSim:
-        def __init__(self, food, seed, config=None):
+        def __init__(self, food, seed, config=None, background="isolated"):
             pass
 
         def attempt(self, a, recorder=None):
@@ -173,7 +173,7 @@ def test_attempt_without_json_prints_a_short_summary(capsys, monkeypatch):
     )
 
     class FakeSim:
-        def __init__(self, food, seed, config=None):
+        def __init__(self, food, seed, config=None, background="isolated"):
             pass
 
         def attempt(self, action, recorder=None):
@@ -186,3 +186,9 @@ def test_attempt_without_json_prints_a_short_summary(capsys, monkeypatch):
     assert main(["attempt", "--food", "apple", "--action", "TA-90", "--seed", "3"]) == 0
     out = capsys.readouterr().out
     assert "TA-90" in out and "failure (not_pierced)" in out and len(out.splitlines()) <= 5
+
+
+def test_attempt_refuses_an_unknown_background_in_one_line(capsys):
+    assert main(["attempt", "--food", "apple", "--action", "VS-0", "--background", "moon"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "isolated, wall, lettuce" in err[0]

@@ -16,6 +16,9 @@ Entity layout (all poses in the MuJoCo world frame, z up, metres):
     world/camera/depth            wrist metric depth image [m]
     wrench/force/{x,y,z,norm}     tared force in the sensor frame [N], per step
     wrench/torque/{x,y,z}         tared torque in the sensor frame [N m], per step
+    perception/view               the view-pose RGB image a context was perceived from
+    perception/view/box           its detection box
+    perception/crop_rgb           the 144 x 144 crop (RGB) and perception/crop_depth (depth [m])
     events/phase                  text log: the state-machine phase, when it changes
     events/outcome                text log: the outcome, at the end
     outcome                       text document: the full outcome record
@@ -272,6 +275,45 @@ class AttemptRecorder:
                                DEPTH_MM_MAX)
             depth_image = rr.DepthImage(np.rint(depth_mm).astype(np.uint16), meter=1000.0)
             self._rec.log("world/camera/depth", depth_image, strict=True)
+
+    def log_context(
+        self,
+        time_s: float,
+        rgb: np.ndarray,
+        box_px: tuple[int, int, int, int],
+        crop_rgb: np.ndarray,
+        crop_depth_m: np.ndarray,
+    ) -> None:
+        """Record the perceived context before the attempt: the view image with the detection box
+        and the crop the featurizer sees.
+
+        Args:
+            time_s: simulated time of the frame [s].
+            rgb: (H, W, 3) uint8 view image.
+            box_px: detection box (x0, y0, x1, y1) [px]; (0, 0, 0, 0): nothing detected.
+            crop_rgb: (h, w, 3) uint8 crop.
+            crop_depth_m: (h, w) floating metric depth of the crop [m], 0 = no reading.
+        """
+        self._check_open()
+        rgb, crop_rgb, crop_depth_m = np.asarray(rgb), np.asarray(crop_rgb), np.asarray(crop_depth_m)
+        for name, image in (("rgb", rgb), ("crop_rgb", crop_rgb)):
+            if image.ndim != 3 or image.shape[2] != 3 or image.dtype != np.uint8:
+                raise ConfigError(f"{name} must be (H, W, 3) uint8, got {image.shape} {image.dtype}")
+        if crop_depth_m.shape != crop_rgb.shape[:2] or not np.issubdtype(crop_depth_m.dtype, np.floating):
+            raise ConfigError(f"crop_depth_m must be (h, w) = {crop_rgb.shape[:2]} floating metres")
+        x0, y0, x1, y1 = (int(v) for v in box_px)
+        with _strict():
+            self._rec.set_time(SIM_TIMELINE, duration=float(time_s))
+            image = rr.Image(rgb)
+            if self._rgb_jpeg_quality is not None:
+                image = image.compress(jpeg_quality=self._rgb_jpeg_quality)
+            self._rec.log("perception/view", image, strict=True)
+            if x1 > x0 and y1 > y0:
+                box = rr.Boxes2D(array=[x0, y0, x1, y1], array_format=rr.Box2DFormat.XYXY, labels=["item"])
+                self._rec.log("perception/view/box", box, strict=True)
+            self._rec.log("perception/crop_rgb", rr.Image(crop_rgb), strict=True)
+            depth_mm = np.rint(np.clip(crop_depth_m * 1000.0, 0.0, DEPTH_MM_MAX)).astype(np.uint16)
+            self._rec.log("perception/crop_depth", rr.DepthImage(depth_mm, meter=1000.0), strict=True)
 
     def log_outcome(self, time_s: float, result: Mapping[str, object]) -> None:
         """Record the attempt's outcome: a one-line text log entry and the full record as a table.

@@ -1,9 +1,11 @@
 """One persistent simulated world and the skewering attempts made in it.
 
-``Simulator(food, seed)`` samples an item, composes the scene and settles it. Each
-``attempt(action)`` runs the full loop: perceive (ground truth plus a few mm of noise, until the
-perception issue), plan, then at the control rate: observe -> state machine -> Cartesian set-point
--> mink IK -> joint servo targets, with the physics (and the skewer model) stepping at 500 Hz.
+``Simulator(food, seed, background=...)`` samples an item and a background, composes the scene
+and settles it. Each ``attempt(action)`` runs the full loop: perceive (by default the wrist camera:
+view pose, RGBD render, detection box, crop, localization from depth, see
+``biteband_sim.perception``; or ground truth plus a few mm of noise), plan, then at the control
+rate: observe -> state machine -> Cartesian set-point -> mink IK -> joint servo targets, with the
+physics (and the skewer model) stepping at 500 Hz.
 The world persists: after a failure the item stays where it ended; after a success, or when the
 item left the plate, a fresh item is sampled when the next attempt starts.
 """
@@ -23,10 +25,15 @@ from biteband_sim.control.ik import ArmIK, IKConfig
 from biteband_sim.errors import ConfigError, PlanningError
 from biteband_sim.foods import get_food
 from biteband_sim.foods.base import FoodItem, FoodType
+from biteband_sim.perception.config import PerceptionConfig
+from biteband_sim.perception.context import PerceivedContext
+from biteband_sim.perception.domain import Domain, apply_domain, sample_domain
 from biteband_sim.physics.skewer import SkewerModel
 from biteband_sim.primitives import PrimitiveConfig, SkewerPrimitive, plan_skewer
+from biteband_sim.primitives.outcome import planning_failed_reason
 from biteband_sim.primitives.types import Outcome, Phase, SkewerPlan
 from biteband_sim.runner.observe import SceneObserver
+from biteband_sim.scene.background import check_background, place_item, sample_layout
 from biteband_sim.scene.compose import Scene, build_scene
 from biteband_sim.scene.ft_sensor import ForceTorqueSensor
 
@@ -41,6 +48,11 @@ GUARDED_PHASES = frozenset({Phase.DESCEND, Phase.SKEWER})
 # Ticks in a row the IK may miss its tolerance before the attempt ends as a planning failure.
 IK_FAILURE_TICKS = 5
 IK_FAILURE_ERROR_M = 0.002
+# View pose move before a context is rendered: joint-space ramp at this joint speed (the JACO's
+# joints turn up to ~0.8 rad/s; a gentle 0.6), then the servos settle for VIEW_SETTLE_S.
+VIEW_JOINT_SPEED_RAD_S = 0.6
+VIEW_SETTLE_S = 0.25
+VIEW_POSE_TOLERANCE_RAD = 1e-3
 
 
 @dataclass(frozen=True)
@@ -50,11 +62,12 @@ class AttemptConfig:
     Attributes:
         control_hz: rate of state machine + IK in [Hz]; physics runs at 500 Hz.
         settle_s: simulated time the world settles before the first attempt in [s].
-        aim_noise_m: std dev of the perceived item centre (xy) in [m].
-        axis_noise_rad: std dev of the perceived major-axis yaw in [rad].
+        aim_noise_m: std dev of the perceived item centre (xy) in [m] (ground-truth mode).
+        axis_noise_rad: std dev of the perceived major-axis yaw in [rad] (ground-truth mode).
         ft_noise: add ATI Nano25-level noise to the F/T readings.
         max_sim_s: hard limit on one attempt's simulated time in [s].
         image_hz: rate of wrist images in a recording in [Hz].
+        perception: how the item is perceived (default: the wrist camera).
     """
 
     control_hz: float = 50.0
@@ -67,6 +80,7 @@ class AttemptConfig:
     primitive: PrimitiveConfig = field(default_factory=PrimitiveConfig)
     ik: IKConfig = field(default_factory=IKConfig)
     motion: MotionLimits = field(default_factory=MotionLimits)
+    perception: PerceptionConfig = field(default_factory=PerceptionConfig)
 
     def __post_init__(self) -> None:
         if not 10.0 <= self.control_hz <= 250.0:
@@ -98,6 +112,7 @@ class AttemptRecord:
     physics_steps: int
     item_replaced: bool
     item_split: bool = False  # the item is split along a tine row (now or in an earlier attempt)
+    background: str = "isolated"
 
     def to_json_dict(self) -> dict[str, object]:
         return asdict(self)
@@ -115,6 +130,8 @@ class Recorder(Protocol):
     def log_images(self, time_s: float, rgb: np.ndarray, depth_m: np.ndarray, **kw: object) -> None: ...
 
     def log_outcome(self, time_s: float, result: dict[str, object]) -> None: ...
+
+    # Optional (looked up with hasattr): log_context(time_s, rgb, box_px, crop_rgb, crop_depth_m)
 
 
 _IK_MODEL_CACHE: dict[str, tuple[mujoco.MjModel, str]] = {}
@@ -136,20 +153,29 @@ class Simulator:
             of the caller's own (e.g. a material variant for a study).
         seed: the seed every random choice (item, noise, aim) flows from.
         config: attempt parameters.
+        background: one of ``biteband_sim.scene.background.BACKGROUNDS``.
 
     Raises:
-        InvalidChoice: for an unknown food.
+        InvalidChoice: for an unknown food or background.
     """
 
-    def __init__(self, food: str | FoodType, seed: int, config: AttemptConfig | None = None) -> None:
+    def __init__(self, food: str | FoodType, seed: int, config: AttemptConfig | None = None,
+                 background: str = "isolated") -> None:
         self.food_type = food if isinstance(food, FoodType) else get_food(food)
+        self.background = check_background(background)
         self.seed = int(seed)
         self.config = config or AttemptConfig()
         root = np.random.SeedSequence(self.seed)
-        item_seq, noise_seq, aim_seq = root.spawn(3)
+        # The first three streams predate perception and stay as they were.
+        item_seq, noise_seq, aim_seq, perception_seq = root.spawn(4)
+        domain_seq, sensor_seq = perception_seq.spawn(2)
         self._item_rng = np.random.default_rng(item_seq)
         self._noise_rng = np.random.default_rng(noise_seq)
         self._aim_rng = np.random.default_rng(aim_seq)
+        self._domain_rng = np.random.default_rng(domain_seq)  # background, lighting, plate
+        self._sensor_rng = np.random.default_rng(sensor_seq)  # depth noise, detection error
+        self._perceiver = None
+        self.last_perception = None
         ik_model, ik_tool = _ik_model()
         self._ik_model = ik_model
         self._ik_tool = ik_tool
@@ -161,9 +187,16 @@ class Simulator:
     def _new_item(self, initial: bool = False) -> None:
         self._replace_pending = False
         q_now = None if initial else self.arm_qpos().copy()
-        self.item: FoodItem = self.food_type.sample(self._item_rng)
-        self.scene: Scene = build_scene(self.item)
+        item = self.food_type.sample(self._item_rng)
+        layout = sample_layout(self.background, self._domain_rng)
+        self.item: FoodItem = place_item(item, layout, self._domain_rng)
+        self.scene: Scene = build_scene(self.item, layout)
         m = self.scene.model
+        self.domain: Domain = sample_domain(self._domain_rng, self.config.perception)
+        apply_domain(m, self.domain, self.scene.names.plate_geoms)
+        if self._perceiver is not None:
+            self._perceiver.close()
+            self._perceiver = None
         self.model = m
         self.data = mujoco.MjData(m)
         names = self.scene.names
@@ -233,9 +266,10 @@ class Simulator:
                 out[mujoco.mjtWarning(i).name] = int(w.number)
         return out
 
-    # -- perception stand-in -------------------------------------------------------------------
+    # -- perception ----------------------------------------------------------------------------
     def perceive(self) -> tuple[np.ndarray, float, float]:
-        """Item centre (3,), top height [m] and major-axis yaw [rad], with aim noise."""
+        """Ground-truth mode: item centre (3,), top height [m] and major-axis yaw [rad], read
+        from the simulator with aim noise (no camera)."""
         R = self.data.xmat[self._food_body].reshape(3, 3)
         pos = self.data.xpos[self._food_body].copy()
         verts = np.concatenate([p.vertices_m for p in self.item.parts])
@@ -246,18 +280,92 @@ class Simulator:
         yaw += float(self._aim_rng.normal(0.0, cfg.axis_noise_rad))
         return centre, max(top_z, float(centre[2])), yaw
 
-    # -- one attempt ---------------------------------------------------------------------------
-    def attempt(self, action: Action, recorder: Recorder | None = None) -> AttemptRecord:
-        """Run one skewering attempt with ``action`` and classify it from the physics."""
+    def move_to_view_pose(self) -> None:
+        """Joint-space move of the arm to the view pose (home) with the servos, then settle.
+
+        Physically simulated: the item stays wherever the last attempt left it (or falls off
+        the fork). No motion if the arm already holds the pose."""
+        q_view = self.scene.home_qpos_rad
+        q0 = self._q_cmd.copy()
+        span = float(np.max(np.abs(q_view - q0)))
+        if span > VIEW_POSE_TOLERANCE_RAD:
+            dt = 1.0 / self.config.control_hz
+            n_sub = max(1, int(round(dt / self.model.opt.timestep)))
+            n_ticks = max(1, int(np.ceil(span / VIEW_JOINT_SPEED_RAD_S / dt)))
+            for k in range(1, n_ticks + 1):
+                self.data.ctrl[self._act] = q0 + (q_view - q0) * (k / n_ticks)
+                self._advance_physics(n_sub)
+            self._q_cmd = q_view.copy()
+            self._step_for(VIEW_SETTLE_S)
+        self.data.ctrl[self._act] = q_view
+        self._q_cmd = q_view.copy()
+
+    def observe_context(self) -> PerceivedContext:
+        """Move to the view pose, render the wrist camera and perceive the item.
+
+        Starts a fresh item first if the last attempt succeeded or lost the item. The whole
+        result (frame, timings) stays in ``self.last_perception``.
+        """
+        from biteband_sim.perception.perceive import ContextPerceiver  # the GL context: lazily
+
         if self._replace_pending:
+            self._new_item()
+        self.move_to_view_pose()
+        mujoco.mj_forward(self.model, self.data)
+        if self._perceiver is None:
+            self._perceiver = ContextPerceiver(self.scene, self.config.perception,
+                                               self._sensor_rng)
+        self.last_perception = self._perceiver.perceive(self.data)
+        return self.last_perception.context
+
+    def close(self) -> None:
+        """Free the renderer's GPU resources (the simulator stays usable; it re-creates it)."""
+        if self._perceiver is not None:
+            self._perceiver.close()
+            self._perceiver = None
+
+    # -- one attempt ---------------------------------------------------------------------------
+    def attempt(self, action: Action, recorder: Recorder | None = None,
+                context: PerceivedContext | None = None) -> AttemptRecord:
+        """Run one skewering attempt with ``action`` and classify it from the physics.
+
+        Args:
+            action: the strategy.
+            recorder: optional recording sink.
+            context: the perceived item to plan from (as ``observe_context()`` returned it,
+                with the world not advanced since); None: perceive now (camera mode calls
+                ``observe_context()``, ground-truth mode ``perceive()``).
+
+        An item the camera does not detect ends the attempt as discarded
+        (``planning_failed: not_detected``) before any motion.
+
+        Raises:
+            ConfigError: ``context`` given while the item it showed has since been replaced.
+        """
+        if self._replace_pending:
+            if context is not None:
+                raise ConfigError("context is stale: the item was replaced after the last "
+                                  "attempt; call observe_context() again")
             self._new_item()
         wall0 = time.perf_counter()
         cfg = self.config
+        if context is None and cfg.perception.mode == "camera":
+            context = self.observe_context()
         m, d = self.model, self.data
+        if context is not None and recorder is not None and self.last_perception is not None \
+                and self.last_perception.context is context and hasattr(recorder, "log_context"):
+            seen = self.last_perception
+            recorder.log_context(float(d.time), seen.frame.rgb, context.box_px, context.crop_rgb,
+                                 context.crop_depth_m)
+        if context is not None and not context.detected:
+            return self._discard_undetected(action, context, recorder, wall0)
         steps0 = self._physics_steps
         t0 = float(d.time)
         self.skewer.reset_contacts()
-        centre, top_z, yaw = self.perceive()
+        if context is not None:
+            centre, top_z, yaw = context.centre_m, context.top_z_m, context.yaw_rad
+        else:
+            centre, top_z, yaw = self.perceive()
         plan = plan_skewer(action, centre, top_z, yaw, cfg.primitive)
         planning_error = self._check_reachable(plan)
         primitive = SkewerPrimitive(plan, cfg.primitive)
@@ -336,6 +444,7 @@ class Simulator:
             physics_steps=self._physics_steps - steps0,
             item_replaced=False,
             item_split=self.skewer.split,
+            background=self.background,
         )
         if recorder is not None:
             recorder.log_outcome(float(d.time), record.to_json_dict())
@@ -343,6 +452,27 @@ class Simulator:
         if res.outcome is Outcome.SUCCESS or self.observer.item_left_plate(d):
             # The fresh item is built when the next attempt starts, so the world can still be
             # inspected as this attempt left it (the item on the fork, or wherever it fell).
+            self._replace_pending = True
+            record = AttemptRecord(**{**asdict(record), "item_replaced": True})
+        return record
+
+    def _discard_undetected(self, action: Action, context: PerceivedContext,
+                            recorder: Recorder | None, wall0: float) -> AttemptRecord:
+        """The record of an attempt that never started: the camera found no item."""
+        box = "no item pixels" if context.box_px == (0, 0, 0, 0) else \
+            f"no item depth in box {list(context.box_px)}"
+        record = AttemptRecord(
+            food=self.item.food, action=action.name, action_id=action.action_id, seed=self.seed,
+            attempt_index=self.attempts_made, outcome=Outcome.DISCARDED.value,
+            reason=planning_failed_reason(f"not_detected: {box}"), tines_touched=0,
+            tines_pierced=0, peak_force_n=0.0, food_mass_kg=round(self.item.mass_kg, 6),
+            hold_force_n=0.0, sim_time_s=0.0, wall_time_s=round(time.perf_counter() - wall0, 4),
+            physics_steps=0, item_replaced=False, item_split=self.skewer.split,
+            background=self.background)
+        if recorder is not None:
+            recorder.log_outcome(float(self.data.time), record.to_json_dict())
+        self.attempts_made += 1
+        if self.observer.item_left_plate(self.data):
             self._replace_pending = True
             record = AttemptRecord(**{**asdict(record), "item_replaced": True})
         return record

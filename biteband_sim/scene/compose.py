@@ -15,6 +15,7 @@ from biteband_sim.foods.base import FoodItem
 from biteband_sim.scene import camera as camera_mod
 from biteband_sim.scene import collision
 from biteband_sim.scene.arm import build_arm
+from biteband_sim.scene.background import BackgroundLayout, add_background
 from biteband_sim.scene.environment import build_environment
 from biteband_sim.scene.fork import TOOL_Z_M, build_fork
 
@@ -63,6 +64,7 @@ class Scene:
     plate_surface_z_m: float
     plate_centre_xy_m: tuple[float, float]
     home_qpos_rad: np.ndarray  # (6,)
+    background: BackgroundLayout = BackgroundLayout("isolated")
 
 
 def _camera_xyaxes() -> tuple[float, ...]:
@@ -168,11 +170,20 @@ def _base() -> _Base:
     return _BASE[0]
 
 
-def build_scene(item: FoodItem | None) -> Scene:
-    """Compile the full scene around ``item`` (None: no food, e.g. for arm-only tests)."""
+def build_scene(item: FoodItem | None, background: BackgroundLayout | None = None) -> Scene:
+    """Compile the full scene around ``item`` (None: no food, e.g. for arm-only tests).
+
+    ``background`` adds its static geoms (lettuce leaves) as support geoms; None: isolated.
+    The item is placed where ``item.pos_m`` says (see ``scene.background.place_item``).
+    """
     base = _base()
     spec = base.spec.copy()
     names = base.names
+    background = background or BackgroundLayout("isolated")
+    extra_supports = add_background(spec, background, base.plate_surface_z_m,
+                                    base.plate_centre_xy_m)
+    if extra_supports:
+        names = replace(names, support_geoms=names.support_geoms + extra_supports)
     if item is not None:
         food_geoms = _add_food(spec, item, base.plate_surface_z_m, base.plate_centre_xy_m)
         names = replace(names, food_body=FOOD_BODY, food_joint=FOOD_JOINT,
@@ -186,7 +197,7 @@ def build_scene(item: FoodItem | None) -> Scene:
                 model.geom_friction[model.geom(geom).id] = (item.material.friction_steel,
                                                             0.005, 0.0001)
     return Scene(model, names, item, base.plate_surface_z_m, base.plate_centre_xy_m,
-                 np.asarray(HOME_QPOS_RAD, dtype=float))
+                 np.asarray(HOME_QPOS_RAD, dtype=float), background)
 
 
 __all__ = ["PHYSICS_TIMESTEP_S", "Scene", "SceneNames", "TOOL_Z_M", "build_scene"]

@@ -1,11 +1,15 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
 from biteband_sim.actions import parse_action
 from biteband_sim.errors import InvalidChoice
-from biteband_sim.runner.simulator import Simulator
+from biteband_sim.perception.config import PerceptionConfig
+from biteband_sim.runner.simulator import AttemptConfig, Simulator
 
 OUTCOMES = {"success", "failure", "discarded"}
+GROUND_TRUTH = AttemptConfig(perception=PerceptionConfig(mode="ground_truth"))
 
 
 @pytest.mark.parametrize("action", ["VS-90", "TV-0", "TA-90"])
@@ -34,7 +38,9 @@ def test_the_same_seed_gives_the_same_attempt():
 
 
 def test_after_a_failure_the_item_stays_where_it_ended_up():
-    sim = Simulator("apple", 0)
+    # A world-persistence test: ground-truth aiming keeps this seed's failure on the plate
+    # (camera aiming at the round apple picks another roll and pushes it off the plate).
+    sim = Simulator("apple", 0, GROUND_TRUTH)
     record = sim.attempt(parse_action("TV-0"))
     if record.outcome == "success":
         pytest.skip("this seed succeeded; persistence after a failure is not exercised")
@@ -52,16 +58,17 @@ def test_an_unknown_food_names_the_modelled_ones():
 
 def test_an_unreachable_item_ends_the_attempt_as_a_planning_failure_before_any_motion():
     sim = Simulator("apple", 0)
-    far = np.array([1.6, 0.0, 0.02])
-    sim.perceive = lambda: (far, 0.03, 0.0)  # a perception error: the item "seen" 1.6 m away
-    record = sim.attempt(parse_action("VS-0"))
+    seen = sim.observe_context()
+    # A perception error: the item "seen" 1.6 m away.
+    far = dataclasses.replace(seen, centre_m=np.array([1.6, 0.0, 0.02]), top_z_m=0.03)
+    record = sim.attempt(parse_action("VS-0"), context=far)
     assert record.outcome == "discarded"
     assert record.reason.startswith("planning_failed: unreachable")
     assert record.tines_touched == 0
 
 
 def test_a_success_replaces_the_item_when_the_next_attempt_starts():
-    sim = Simulator("apple", 0)
+    sim = Simulator("apple", 0, GROUND_TRUTH)  # bookkeeping test: this seed's aim succeeds
     first = sim.attempt(parse_action("VS-90"))
     assert first.outcome == "success" and first.item_replaced
     held_item = sim.item

@@ -4,6 +4,7 @@ import pytest
 
 from biteband_sim.actions import parse_action
 from biteband_sim.primitives import tool_rotation
+from biteband_sim.perception.config import PerceptionConfig
 from biteband_sim.runner.simulator import AttemptConfig, Simulator
 from biteband_sim.scene.compose import build_scene
 from biteband_sim.scene.ft_sensor import ForceTorqueSensor
@@ -60,7 +61,9 @@ def test_noise_comes_from_the_given_generator():
 
 
 def test_an_item_hanging_still_on_the_fork_reads_its_weight_within_five_percent():
-    sim = Simulator("apple", 0, AttemptConfig(ft_noise=False))
+    # Ground-truth aiming: a sensor test that needs this seed's skewer to hold the item.
+    sim = Simulator("apple", 0, AttemptConfig(
+        ft_noise=False, perception=PerceptionConfig(mode="ground_truth")))
     record = sim.attempt(parse_action("VS-90"))
     assert record.outcome == "success", record
     readings = []

@@ -1,0 +1,185 @@
+"""The real data set's three backgrounds: where the item lies and what lies under it.
+
+- ``isolated``: the item alone near the plate centre (as ``FoodType.sample`` places it).
+- ``wall``: the item pushed against the plate rim, its major axis roughly along the rim.
+- ``lettuce``: the item on a bed of lettuce leaves: static, thin, slightly compliant ellipsoids
+  on the plate well, coloured and speckled like lettuce. The leaves are support geoms (an item
+  resting on them is "on the support" for outcome classification).
+
+A ``BackgroundLayout`` is sampled from a seeded generator (leaf sizes, positions, shades, the
+wall's side) and is then a fixed part of the world; ``add_background`` puts its geoms into a
+scene spec and ``place_item`` moves a sampled item to where the background wants it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from biteband_sim.errors import InvalidChoice
+
+if TYPE_CHECKING:  # the CLI imports this module for its names: keep mujoco out of it
+    import mujoco
+
+    from biteband_sim.foods.base import FoodItem
+
+BACKGROUNDS = ("isolated", "wall", "lettuce")
+
+# Lettuce leaves: a romaine / butterhead leaf blade is ~0.3-0.5 mm thick, but a loose bed of a
+# few crumpled leaves stands a few mm high; modelled as flattened ellipsoids 2.5 mm high
+# (semi-axis 1.25 mm) under the item, with a soft contact (they give a little under the fork).
+LEAF_HALF_THICKNESS_M = 0.00125
+LEAF_SEMI_AXES_RANGE_M = ((0.040, 0.060), (0.026, 0.040))  # (major, minor) semi-axis ranges
+N_LEAVES_RANGE = (4, 6)
+LEAF_SCATTER_M = 0.03  # leaves' centres lie within this radius of the bed centre
+LEAF_SOLREF = (0.03, 1.0)  # softer than the ceramic's default (0.02, 1)
+LEAF_SOLIMP = (0.8, 0.95, 0.003, 0.5, 2.0)
+LEAF_FRICTION = 0.6  # wet leaf on ceramic; the item's own friction wins (its geoms' priority)
+# Lettuce green (RGB 0..1) with a per-leaf shade jitter; speckle marks are paler veins.
+LEAF_RGB = (0.42, 0.66, 0.22)
+LEAF_SHADE_JITTER = 0.08
+LEAF_MARK_RGB = (0.72, 0.86, 0.48)
+# The item sits on the bed this close to the plate centre [m].
+LETTUCE_ITEM_OFFSET_M = 0.008
+# Wall: gap between the item and the foot of the rim [m]; yaw spread about the rim tangent.
+WALL_GAP_M = 0.001
+WALL_YAW_SPREAD_RAD = 0.2
+WALL_ANGLE_RANGE_RAD = (0.35 * np.pi, 1.65 * np.pi)
+
+
+@dataclass(frozen=True)
+class Leaf:
+    """One lettuce leaf: an ellipsoid lying flat on the plate well.
+
+    Attributes:
+        centre_xy_m: (x, y) in the plate frame [m].
+        yaw_rad: major axis yaw [rad].
+        semi_axes_m: (a, b, c) ellipsoid semi-axes [m] (c: half thickness).
+        rgb: colour 0..1.
+    """
+
+    centre_xy_m: tuple[float, float]
+    yaw_rad: float
+    semi_axes_m: tuple[float, float, float]
+    rgb: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class BackgroundLayout:
+    """A sampled background.
+
+    Attributes:
+        name: one of ``BACKGROUNDS``.
+        leaves: the lettuce leaves (empty unless ``lettuce``).
+        wall_angle_rad: for ``wall``, the direction (plate frame) of the rim the item lies
+            against.
+    """
+
+    name: str
+    leaves: tuple[Leaf, ...] = ()
+    wall_angle_rad: float = 0.0
+
+    @property
+    def bed_height_m(self) -> float:
+        """Height of the support surface under the item above the plate well [m]."""
+        return 2.0 * LEAF_HALF_THICKNESS_M if self.leaves else 0.0
+
+
+def check_background(name: str) -> str:
+    """``name`` if it is a background, else ``InvalidChoice`` naming the valid ones."""
+    if name not in BACKGROUNDS:
+        raise InvalidChoice("background", name, BACKGROUNDS)
+    return name
+
+
+def sample_layout(name: str, rng: np.random.Generator) -> BackgroundLayout:
+    """Draw the background ``name``'s layout from ``rng``.
+
+    Raises:
+        InvalidChoice: for an unknown background.
+    """
+    check_background(name)
+    if name == "isolated":
+        return BackgroundLayout(name)
+    if name == "wall":
+        # Any side but the far rim beyond the plate centre (angle 0 points away from the arm's
+        # base), where the tilted strategies run out of reach.
+        angle = float(rng.uniform(*WALL_ANGLE_RANGE_RAD))
+        return BackgroundLayout(name, wall_angle_rad=angle)
+    n = int(rng.integers(N_LEAVES_RANGE[0], N_LEAVES_RANGE[1] + 1))
+    leaves = []
+    for k in range(n):
+        # The first leaf lies under the item (the bed's centre); the others scatter around it.
+        r = 0.0 if k == 0 else LEAF_SCATTER_M * np.sqrt(rng.random())
+        phi = rng.uniform(0.0, 2.0 * np.pi)
+        a = rng.uniform(*LEAF_SEMI_AXES_RANGE_M[0])
+        b = rng.uniform(*LEAF_SEMI_AXES_RANGE_M[1])
+        shade = 1.0 + rng.uniform(-LEAF_SHADE_JITTER, LEAF_SHADE_JITTER)
+        rgb = tuple(float(np.clip(c * shade, 0.0, 1.0)) for c in LEAF_RGB)
+        leaves.append(Leaf((float(r * np.cos(phi)), float(r * np.sin(phi))),
+                           float(rng.uniform(0.0, np.pi)),
+                           (float(a), float(b), LEAF_HALF_THICKNESS_M), rgb))  # type: ignore[arg-type]
+    return BackgroundLayout(name, leaves=tuple(leaves))
+
+
+def place_item(item: "FoodItem", layout: BackgroundLayout, rng: np.random.Generator) -> "FoodItem":
+    """Move ``item`` to where ``layout`` puts it (isolated: unchanged)."""
+    if layout.name == "isolated":
+        return item
+    if layout.name == "lettuce":
+        offset = rng.uniform(-LETTUCE_ITEM_OFFSET_M, LETTUCE_ITEM_OFFSET_M, 2)
+        pos = np.array([offset[0], offset[1], item.pos_m[2] + layout.bed_height_m])
+        return replace(item, pos_m=pos)
+    from biteband_sim.scene.environment import PLATE_WELL_RADIUS_M
+
+    phi = layout.wall_angle_rad
+    yaw = phi + 0.5 * np.pi + float(rng.normal(0.0, WALL_YAW_SPREAD_RAD))
+    radial = np.array([np.cos(phi), np.sin(phi)])
+    verts = np.concatenate([p.vertices_m for p in item.parts])[:, :2]
+    c, s = np.cos(yaw), np.sin(yaw)
+    verts_plate = verts @ np.array([[c, s], [-s, c]])  # item xy rotated by yaw
+    reach = float(np.max(verts_plate @ radial))
+    r = PLATE_WELL_RADIUS_M - reach - WALL_GAP_M
+    pos = np.array([r * radial[0], r * radial[1], item.pos_m[2]])
+    return replace(item, pos_m=pos, yaw_rad=float(yaw))
+
+
+def add_background(spec: "mujoco.MjSpec", layout: BackgroundLayout, plate_surface_z_m: float,
+                   plate_xy_m: tuple[float, float]) -> tuple[str, ...]:
+    """Add the layout's static geoms to ``spec``'s world body; returns their names (supports)."""
+    import mujoco
+
+    from biteband_sim.scene import collision
+
+    if not layout.leaves:
+        return ()
+    spec.add_texture(name="lettuce_speckle", type=mujoco.mjtTexture.mjTEXTURE_2D,
+                     builtin=mujoco.mjtBuiltin.mjBUILTIN_FLAT, mark=mujoco.mjtMark.mjMARK_RANDOM,
+                     random=0.25, rgb1=[1.0, 1.0, 1.0], rgb2=[1.0, 1.0, 1.0],
+                     markrgb=[m / c for m, c in zip(LEAF_MARK_RGB, LEAF_RGB)], width=64,
+                     height=64)
+    material = spec.add_material(name="lettuce", texrepeat=[3.0, 3.0], specular=0.3,
+                                 shininess=0.4)
+    material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "lettuce_speckle"
+    names = []
+    for k, leaf in enumerate(layout.leaves):
+        a, b, c = leaf.semi_axes_m
+        half = 0.5 * leaf.yaw_rad
+        # Each leaf a hair higher than the last, so overlapping leaves do not z-fight.
+        z = plate_surface_z_m + c + 1e-5 * k
+        name = f"lettuce_leaf{k}"
+        spec.worldbody.add_geom(
+            name=name, type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[a, b, c],
+            pos=[plate_xy_m[0] + leaf.centre_xy_m[0], plate_xy_m[1] + leaf.centre_xy_m[1], z],
+            quat=[np.cos(half), 0.0, 0.0, np.sin(half)], material="lettuce",
+            rgba=[*leaf.rgb, 1.0], friction=[LEAF_FRICTION, 0.005, 0.0001],
+            solref=list(LEAF_SOLREF), solimp=list(LEAF_SOLIMP),
+            contype=collision.ENV_MASKS[0], conaffinity=collision.ENV_MASKS[1])
+        names.append(name)
+    return tuple(names)
+
+
+__all__ = ["BACKGROUNDS", "BackgroundLayout", "Leaf", "add_background", "check_background",
+           "place_item", "sample_layout"]
