@@ -7,6 +7,7 @@ Subcommands:
     biteband success-table ...   (see ``biteband_sim.evaluation.cli``)
     biteband stress ...          (see ``biteband_sim.evaluation.cli``)
     biteband foods [--json]      (see ``biteband_sim.foods.cli``)
+    biteband collect / dataset info / dataset bias  (see ``biteband_sim.dataset.cli``)
 
 Exit status: 0 on success, 2 on bad input (an unknown food or action, an output path that
 cannot be written, any other ``BitebandError``), always with one line on stderr and no
@@ -201,6 +202,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     register_studies(subparsers)
     register_foods(subparsers)
+    from biteband_sim.dataset.cli import register as register_dataset
+
+    register_dataset(subparsers)
     return parser
 
 

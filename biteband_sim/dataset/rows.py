@@ -1,0 +1,87 @@
+"""One table row from a work unit, its perceived context and its attempt record(s)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any, Protocol
+
+import numpy as np
+
+from biteband_sim.dataset.names import DEPTH_MM_PER_M, MAX_DEPTH_MM, N_ACTIONS
+from biteband_sim.dataset.units import LOGGING_PROPENSITY, WorkUnit
+
+DISCARDED = "discarded"
+_LOSS = {"success": 0.0, "failure": 1.0, DISCARDED: math.nan}
+
+
+class ContextLike(Protocol):
+    """What a row needs of ``biteband_sim.perception.context.PerceivedContext``."""
+
+    crop_rgb: np.ndarray
+    crop_depth_m: np.ndarray
+    box_px: tuple[int, int, int, int]
+    detected: bool
+    centre_m: np.ndarray
+    top_z_m: float
+    yaw_rad: float
+    background: str
+
+
+class RecordLike(Protocol):
+    """What a row needs of ``biteband_sim.runner.simulator.AttemptRecord``."""
+
+    action: str
+    action_id: int
+    outcome: str
+    reason: str
+    tines_touched: int
+    tines_pierced: int
+    peak_force_n: float
+    food_mass_kg: float
+    sim_time_s: float
+
+
+def loss_of(outcome: str) -> float:
+    """The paper's binary loss: 0 success, 1 failure, NaN for a discarded attempt.
+
+    Raises:
+        ValueError: an outcome that is none of the three.
+    """
+    try:
+        return _LOSS[outcome]
+    except KeyError:
+        raise ValueError(f"unknown outcome {outcome!r}; valid: {', '.join(_LOSS)}") from None
+
+
+def depth_to_mm(depth_m: np.ndarray) -> np.ndarray:
+    """Metric depth [m] (0 = invalid) as whole millimetres, uint16 (0 stays invalid)."""
+    d = np.nan_to_num(np.asarray(depth_m, dtype=np.float64), nan=0.0, posinf=0.0, neginf=0.0)
+    mm = np.rint(np.clip(d, 0.0, None) * DEPTH_MM_PER_M)
+    return np.clip(mm, 0, MAX_DEPTH_MM).astype(np.uint16)
+
+
+def make_row(unit: WorkUnit, ctx: ContextLike, record: RecordLike, wall_time_s: float,
+             config_hash: str, full: Sequence[RecordLike] | None = None) -> dict[str, Any]:
+    """The row of ``columns.schema`` for one unit; ``full``: the six records, by action id,
+    of an ``--all-actions`` unit (``full[unit.action_id]`` is ``record``)."""
+    row: dict[str, Any] = {
+        "row_id": unit.row_id, "food": unit.food, "background": unit.background,
+        "unit": unit.k, "seed": unit.seed, "action": record.action,
+        "action_id": int(record.action_id), "propensity": LOGGING_PROPENSITY,
+        "loss": loss_of(record.outcome), "outcome": record.outcome, "reason": record.reason,
+        "discarded": record.outcome == DISCARDED, "detected": bool(ctx.detected),
+        "tines_touched": int(record.tines_touched), "tines_pierced": int(record.tines_pierced),
+        "peak_force_n": float(record.peak_force_n), "food_mass_kg": float(record.food_mass_kg),
+        "sim_time_s": float(record.sim_time_s), "box_px": [int(v) for v in ctx.box_px],
+        "centre_m": [float(v) for v in np.asarray(ctx.centre_m).reshape(3)],
+        "top_z_m": float(ctx.top_z_m), "yaw_rad": float(ctx.yaw_rad),
+        "wall_time_s": float(wall_time_s), "config_hash": config_hash,
+    }
+    if full is not None:
+        if len(full) != N_ACTIONS or any(r.action_id != a for a, r in enumerate(full)):
+            raise ValueError("full must hold the six records in action-id order")
+        row["full_loss"] = [loss_of(r.outcome) for r in full]
+        row["full_outcome"] = [r.outcome for r in full]
+        row["full_reason"] = [r.reason for r in full]
+    return row

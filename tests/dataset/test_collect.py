@@ -1,0 +1,172 @@
+"""Collection: resume, append, crash safety (a scripted unit runner), determinism (physics)."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+import pytest
+
+from biteband_sim.actions import ACTIONS
+from biteband_sim.bandit.errors import DatasetError
+from biteband_sim.dataset import AttemptDataset, attempts, chunk_io
+from biteband_sim.dataset.collect import CollectConfig, collect
+from biteband_sim.dataset.columns import NONDETERMINISTIC_COLUMNS
+from biteband_sim.dataset.rows import make_row
+from biteband_sim.errors import ConfigError, InvalidChoice, OutputPathError
+
+from .conftest import PHYSICAL
+
+CALLS: list[tuple[str, str, int]] = []
+
+
+def scripted_unit(unit: Any, config: Any, config_hash: str, all_actions: bool) -> Any:
+    """A deterministic stand-in for the physical unit: outcome and crop from the unit's seed."""
+    CALLS.append((unit.food, unit.background, unit.k))
+    rng = np.random.default_rng(unit.seed)
+    outcomes = rng.choice(["success", "failure", "discarded"], size=6, p=[0.45, 0.45, 0.1])
+    recs = [SimpleNamespace(action=a.name, action_id=a.action_id, outcome=str(outcomes[a.action_id]),
+                            reason="scripted", tines_touched=4, tines_pierced=2,
+                            peak_force_n=float(rng.random()), food_mass_kg=0.01, sim_time_s=1.0)
+            for a in ACTIONS]
+    ctx = SimpleNamespace(detected=True, box_px=(1, 2, 3, 4), centre_m=np.zeros(3), top_z_m=0.0,
+                          yaw_rad=0.0)
+    row = make_row(unit, ctx, recs[unit.action_id], 0.01, config_hash,
+                   recs if all_actions else None)
+    return attempts.UnitResult(row, rng.integers(0, 256, (144, 144, 3), dtype=np.uint8),
+                               rng.integers(0, 999, (144, 144), dtype=np.uint16))
+
+
+@pytest.fixture
+def scripted(monkeypatch: pytest.MonkeyPatch) -> list[tuple[str, str, int]]:
+    monkeypatch.setattr(attempts, "run_unit", scripted_unit)
+    CALLS.clear()
+    return CALLS
+
+
+def _config(n: int, foods: tuple[str, ...] = ("apple", "kiwi"), **kw: Any) -> CollectConfig:
+    return CollectConfig(foods=foods, backgrounds=("isolated", "wall"), attempts_per_action=n,
+                         seed=11, chunk_units=5, **kw)
+
+
+def _table(root: Path) -> Any:
+    return AttemptDataset.open(root).table.drop(columns=list(NONDETERMINISTIC_COLUMNS))
+
+
+def test_rerun_with_the_same_arguments_collects_nothing(tmp_path: Path, scripted: list) -> None:
+    report = collect(tmp_path / "ds", _config(1), progress=False)
+    assert report.units_collected == 24 and report.chunks == 8 and len(scripted) == 24
+    again = collect(tmp_path / "ds", _config(1), progress=False)
+    assert again.units_collected == 0 and again.units_skipped == 24 and len(scripted) == 24
+
+
+def test_append_with_larger_n_and_more_foods_adds_only_new_units(tmp_path: Path,
+                                                                  scripted: list) -> None:
+    collect(tmp_path / "ds", _config(1), progress=False)
+    first = AttemptDataset.open(tmp_path / "ds")
+    scripted.clear()
+    collect(tmp_path / "ds", _config(2, foods=("apple", "kiwi", "grape")), progress=False)
+    assert sorted(scripted) == sorted(
+        [(f, b, k) for f in ("apple", "kiwi") for b in ("isolated", "wall") for k in range(6, 12)]
+        + [("grape", b, k) for b in ("isolated", "wall") for k in range(12)])
+    after = AttemptDataset.open(tmp_path / "ds")
+    assert len(after) == 3 * 2 * 12 and not after.table["row_id"].duplicated().any()
+    old = after.table[after.table["row_id"].isin(first.table["row_id"])].reset_index(drop=True)
+    assert old.drop(columns="wall_time_s").equals(first.table.drop(columns="wall_time_s"))
+    fresh = tmp_path / "fresh"
+    collect(fresh, _config(2, foods=("apple", "kiwi", "grape")), progress=False)
+    assert _table(fresh).equals(_table(tmp_path / "ds"))  # append == one-shot collection
+
+
+def test_crash_between_crops_and_parquet_leaves_no_row(tmp_path: Path, scripted: list,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    real = chunk_io.atomic_write
+    written = []
+
+    def failing(path: Any, mode: str = "wb") -> Any:
+        if str(path).endswith(".parquet") and len(written) == 2:
+            raise KeyboardInterrupt  # killed after the third chunk's crops
+        if str(path).endswith(".parquet"):
+            written.append(path)
+        return real(path, mode)
+
+    monkeypatch.setattr(chunk_io, "atomic_write", failing)
+    root = tmp_path / "ds"
+    with pytest.raises(KeyboardInterrupt):
+        collect(root, _config(1), progress=False)
+    assert len(AttemptDataset.open(root)) == 6  # chunks k 0-5 and 5-6, no half record
+    assert len(list((root / "crops").glob("*.npz"))) == 3  # the orphan crops
+    monkeypatch.setattr(chunk_io, "atomic_write", real)
+    report = collect(root, _config(1), progress=False)
+    assert report.units_collected == 18
+    assert len(list((root / "crops").glob("*.npz"))) == len(list((root / "table").glob("*")))
+    collect(tmp_path / "fresh", _config(1), progress=False)
+    assert _table(root).equals(_table(tmp_path / "fresh"))
+    assert not [p for p in root.rglob(".*.tmp")]
+
+
+def test_killed_mid_chunk_resumes_without_duplicates(tmp_path: Path, scripted: list,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    def dies_at_unit_7(unit: Any, *args: Any) -> Any:
+        if unit.food == "apple" and unit.background == "isolated" and unit.k == 7:
+            raise KeyboardInterrupt
+        return scripted_unit(unit, *args)
+
+    monkeypatch.setattr(attempts, "run_unit", dies_at_unit_7)
+    root = tmp_path / "ds"
+    with pytest.raises(KeyboardInterrupt):
+        collect(root, _config(2), progress=False)
+    assert list(AttemptDataset.open(root).table["unit"]) == [0, 1, 2, 3, 4]
+    monkeypatch.setattr(attempts, "run_unit", scripted_unit)
+    collect(root, _config(2), progress=False)
+    ds = AttemptDataset.open(root)
+    assert len(ds) == 48 and not ds.table["row_id"].duplicated().any()
+    collect(tmp_path / "fresh", _config(2), progress=False)
+    assert _table(root).equals(_table(tmp_path / "fresh"))
+
+
+def test_a_different_collection_is_refused(tmp_path: Path, scripted: list) -> None:
+    root = tmp_path / "ds"
+    collect(root, _config(1), progress=False)
+    for other in (dataclasses.replace(_config(1), seed=12),
+                  dataclasses.replace(_config(1), all_actions=True)):
+        with pytest.raises(DatasetError, match="holds a different data set"):
+            collect(root, other, progress=False)
+    from biteband_sim.runner.simulator import AttemptConfig
+
+    with pytest.raises(DatasetError, match="attempt config"):
+        collect(root, _config(1), AttemptConfig(aim_noise_m=0.004), progress=False)
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(OutputPathError):
+        collect(tmp_path / "file", _config(1), progress=False)
+    (tmp_path / "junk").mkdir()
+    (tmp_path / "junk" / "x.txt").write_text("x")
+    with pytest.raises(DatasetError, match="without manifest.json"):
+        collect(tmp_path / "junk", _config(1), progress=False)
+
+
+def test_bad_config_is_refused() -> None:
+    with pytest.raises(InvalidChoice, match="valid: apple"):
+        CollectConfig(foods=("appel",))
+    with pytest.raises(InvalidChoice, match="valid: isolated, wall, lettuce"):
+        CollectConfig(foods=("apple",), backgrounds=("moon",))
+    with pytest.raises(ConfigError):
+        CollectConfig(foods=("apple",), attempts_per_action=0)
+    with pytest.raises(ConfigError):
+        CollectConfig(foods=("apple", "apple"))
+
+
+def test_physical_collection_is_reproducible(physical_dir: Path, tmp_path: Path) -> None:
+    ds = AttemptDataset.open(physical_dir)
+    assert len(ds) == 6 and len(ds.chunks) == 2
+    assert set(ds.table["outcome"]) <= {"success", "failure", "discarded"}
+    # same seed, another chunking: the same table (wall times aside) and the same crops
+    again = dataclasses.replace(PHYSICAL, chunk_units=6)
+    collect(tmp_path / "again", again, progress=False)
+    assert _table(tmp_path / "again").equals(_table(physical_dir))
+    other = AttemptDataset.open(tmp_path / "again")
+    for a, b in zip(ds.crops(range(6)), other.crops(range(6))):
+        assert np.array_equal(a, b)
