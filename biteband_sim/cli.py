@@ -7,7 +7,9 @@ Subcommands:
     biteband success-table ...   (see ``biteband_sim.evaluation.cli``)
     biteband stress ...          (see ``biteband_sim.evaluation.cli``)
     biteband foods [--json]      (see ``biteband_sim.foods.cli``)
+    biteband train-featurizer / featurize / export-features  (see ``biteband_sim.features.cli``)
     biteband collect / dataset info / dataset bias  (see ``biteband_sim.dataset.cli``)
+    biteband exp1 / exp2 / best-sets  (see ``biteband_sim.online.cli``)
 
 Exit status: 0 on success, 2 on bad input (an unknown food or action, an output path that
 cannot be written, any other ``BitebandError``), always with one line on stderr and no
@@ -202,9 +204,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     register_studies(subparsers)
     register_foods(subparsers)
+    from biteband_sim.features.cli import register as register_featurizer
+
+    register_featurizer(subparsers)
     from biteband_sim.dataset.cli import register as register_dataset
 
     register_dataset(subparsers)
+    from biteband_sim.online.cli import register as register_online
+
+    register_online(subparsers)
     return parser
 
 

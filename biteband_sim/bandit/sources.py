@@ -7,7 +7,7 @@ Resolution order for ``resolve_dataset(spec)``:
 3. ``spec`` is None: ``$BITEBAND_LOGGED_DATASET`` if set, else ``DEFAULT_LOGGED_DATASET``
    (relative to the working directory) if that file exists, else the synthetic log.
 
-So once the simulator writes its logged data set to ``data/logged/bites.npz`` (or the
+So once the simulator writes its logged data set to ``data/logged/spanet_no_apple_banana_grape.npz`` (or the
 variable points at it), ``biteband tune`` uses it with no flag.
 """
 
@@ -21,7 +21,7 @@ import numpy as np
 from biteband_sim.bandit.dataset import LoggedDataset, load_dataset
 from biteband_sim.bandit.synthetic import SyntheticConfig, make_synthetic_log
 
-DEFAULT_LOGGED_DATASET = Path("data/logged/bites.npz")
+DEFAULT_LOGGED_DATASET = Path("data/logged/spanet_no_apple_banana_grape.npz")
 DATASET_ENV_VAR = "BITEBAND_LOGGED_DATASET"
 SYNTHETIC = "synthetic"
 

@@ -1,0 +1,179 @@
+"""``biteband exp1``, ``biteband exp2`` and ``biteband best-sets``.
+
+``register(subparsers)`` adds the subcommands; handlers import MuJoCo and torch only when run.
+Bad input (an unknown learner or food, a missing checkpoint, an output folder holding a
+different experiment) exits with status 2 and one line on stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import sys
+from pathlib import Path
+from typing import Any
+
+from biteband_sim.errors import BitebandError, OutputPathError
+from biteband_sim.online import defaults
+
+EXIT_OK = 0
+EXIT_USAGE = 2
+
+
+def _csv(text: str) -> tuple[str, ...]:
+    return tuple(x.strip() for x in text.split(",") if x.strip())
+
+
+def _fail(exc: object) -> int:
+    print(f"biteband: error: {exc}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def _common(p: argparse.ArgumentParser, default_out: str) -> None:
+    p.add_argument("--learners", default=",".join(defaults.LEARNERS),
+                   help=f"comma-separated learners (default all): {', '.join(defaults.LEARNERS)}")
+    p.add_argument("--seeds", type=int, default=defaults.DEFAULT_SEEDS,
+                   help="trials per learner (default %(default)s; the reported study uses >= 30)")
+    p.add_argument("--seed", type=int, default=0, help="experiment seed (default %(default)s)")
+    p.add_argument("--workers", type=int, default=1, help="worker processes (default %(default)s)")
+    p.add_argument("--checkpoint", default=None, help="featurizer checkpoint (.pt)")
+    p.add_argument("--best-sets", default=str(defaults.BEST_SETS_PATH),
+                   help="best-set table JSON (default: the shipped one)")
+    p.add_argument("--lam", type=float, default=defaults.LAMBDA, help="ridge lambda (default %(default)s)")
+    p.add_argument("--epsilon", type=float, default=defaults.EPSILON, help="epsilon (default %(default)s)")
+    p.add_argument("--alpha", type=float, default=defaults.ALPHA, help="LinUCB alpha (default %(default)s)")
+    p.add_argument("--out", type=Path, default=Path(default_out), help="run folder (default %(default)s)")
+    p.add_argument("--force", action="store_true", help="rerun into a folder that holds this same experiment")
+    p.add_argument("--record-dir", type=Path, default=None,
+                   help="write rerun recordings of every try of seed index 0 of each learner here")
+    p.add_argument("--json", action="store_true", help="print summary.json instead of the table")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Add ``exp1``, ``exp2`` and ``best-sets`` to the ``biteband`` parser."""
+    p1 = subparsers.add_parser(
+        "exp1", help="Experiment 1: learn apple, banana, grape online from theta = 0 (paper Fig. 6)",
+        description=("Cycle apple, banana and grape (each on its own persistent plate) until "
+                     "60 attempts count; every attempt is a full physical skewering chosen by the "
+                     "learner from rendered RGBD features. Writes config.json, attempts.parquet, "
+                     "summary.json and fig6_cumulative_loss.png into --out."))
+    _common(p1, defaults.DEFAULT_OUT["exp1"])
+    p1.add_argument("--cycles", type=int, default=defaults.EXP1_CYCLES,
+                    help="cycles of apple, banana, grape (default %(default)s: 60 attempts)")
+    p1.set_defaults(func=_run_exp1, checkpoint_default=defaults.EXP1_CHECKPOINT)
+
+    p2 = subparsers.add_parser(
+        "exp2", help="Experiment 2: adapt a pretrained theta to banana or carrot (paper Figs. 7, 8)",
+        description=("theta pretrained (doubly robust warm start) on the logged attempts of the "
+                     "paper's 16-type food set minus the held-out foods, then 20 attempts on the "
+                     "unseen food, 5 on a seen one, 5 more on the unseen food."))
+    p2.add_argument("--food", required=True, help=f"unseen food: {', '.join(defaults.EXP2_FOODS)}")
+    _common(p2, defaults.DEFAULT_OUT["exp2"])
+    p2.add_argument("--logged", default=None, help="logged data set (.npz) with the checkpoint's features")
+    p2.set_defaults(func=_run_exp2)
+
+    b = subparsers.add_parser(
+        "best-sets", help="the best strategy set per food from the simulator's success table",
+        description=("Run the success table (fresh items on a bare plate) and write the best-set "
+                     "JSON the experiments read. Definition: every strategy whose rate lies "
+                     "within the 95%% Wilson interval of the top strategy's rate."))
+    b.add_argument("--foods", default=",".join(defaults.BEST_SET_FOODS), help="comma-separated foods")
+    b.add_argument("--trials", type=int, default=defaults.BEST_SET_TRIALS, help="attempts per cell")
+    b.add_argument("--seed", type=int, default=0, help="study seed (default %(default)s)")
+    b.add_argument("--workers", type=int, default=1, help="worker processes")
+    b.add_argument("--out", type=Path, default=defaults.BEST_SETS_PATH, help="JSON file to write")
+    b.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    b.set_defaults(func=_run_best_sets)
+
+
+def _params(args: argparse.Namespace) -> Any:
+    from biteband_sim.online.learners import LearnerParams
+
+    return LearnerParams(lam=args.lam, epsilon=args.epsilon, alpha=args.alpha)
+
+
+def _command() -> str:
+    return "biteband " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+
+
+def _finish(summary: dict[str, Any], args: argparse.Namespace) -> int:
+    from biteband_sim.online.report import format_summary
+
+    if args.json:
+        json.dump(summary, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        print(format_summary(summary))
+        print(f"run folder: {args.out}")
+    return EXIT_OK
+
+
+def _run_exp1(args: argparse.Namespace) -> int:
+    try:
+        from biteband_sim.online.config import exp1_config
+        from biteband_sim.online.experiment import run_experiment
+
+        config = exp1_config(cycles=args.cycles, learners=_csv(args.learners), seeds=args.seeds,
+                             seed=args.seed, checkpoint=args.checkpoint or defaults.EXP1_CHECKPOINT,
+                             best_sets=args.best_sets, params=_params(args))
+        summary = run_experiment(config, args.out, args.workers, args.force, args.record_dir,
+                                 not args.no_progress, _command())
+    except BitebandError as exc:
+        return _fail(exc)
+    except OSError as exc:
+        return _fail(OutputPathError(f"cannot write output: {exc}"))
+    return _finish(summary, args)
+
+
+def _run_exp2(args: argparse.Namespace) -> int:
+    try:
+        from biteband_sim.online.config import exp2_config
+        from biteband_sim.online.experiment import run_experiment
+
+        kw: dict[str, Any] = {}
+        if args.checkpoint:
+            kw["checkpoint"] = args.checkpoint
+        if args.logged:
+            kw["logged"] = args.logged
+        config = exp2_config(args.food, learners=_csv(args.learners), seeds=args.seeds,
+                             seed=args.seed, best_sets=args.best_sets, params=_params(args), **kw)
+        out = Path(str(args.out).format(food=args.food))
+        args.out = out
+        summary = run_experiment(config, out, args.workers, args.force, args.record_dir,
+                                 not args.no_progress, _command())
+    except BitebandError as exc:
+        return _fail(exc)
+    except OSError as exc:
+        return _fail(OutputPathError(f"cannot write output: {exc}"))
+    return _finish(summary, args)
+
+
+def _run_best_sets(args: argparse.Namespace) -> int:
+    try:
+        from biteband_sim.evaluation.cli import check_output_file, write_text_atomic
+        from biteband_sim.foods import get_food
+
+        foods = _csv(args.foods)
+        for f in foods:
+            get_food(f)
+        check_output_file(args.out)
+        from biteband_sim.evaluation.success_table import TableConfig, run_success_table
+
+        import biteband_sim
+        from biteband_sim.online.best_sets import best_sets_payload
+
+        config = TableConfig(foods=foods, trials=args.trials, seed=args.seed, workers=args.workers)
+        table = run_success_table(config, progress=not args.no_progress)
+        payload = best_sets_payload(table.to_json_dict(), {
+            "command": _command(), "trials": args.trials, "seed": args.seed,
+            "background": "isolated", "package_version": biteband_sim.__version__})
+        write_text_atomic(args.out, json.dumps(payload, indent=1) + "\n")
+    except BitebandError as exc:
+        return _fail(exc)
+    for food, entry in payload["foods"].items():
+        print(f"{food:12s} best set {', '.join(entry['best_set'])} (top {entry['top']} "
+              f"{entry['top_rate']:.2f}, Wilson low {entry['wilson_low']:.2f})")
+    print(f"wrote {args.out}")
+    return EXIT_OK

@@ -1,0 +1,124 @@
+"""Run an experiment end to end: validate, claim the run folder, run every trial, summarise.
+
+    from biteband_sim.online import exp1_config, run_experiment
+    summary = run_experiment(exp1_config(seeds=3), Path("runs/exp1"), workers=2)
+
+Trials (learner x seed index) run in worker processes (``evaluation.parallel.map_trials``,
+spawn pool); each is a pure function of its job, so the attempts table does not depend on the
+number of workers. The run folder receives ``config.json`` first (it claims the folder), then
+``attempts.parquet``, ``summary.json`` and the figures, each written atomically.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import biteband_sim
+from biteband_sim.evaluation.parallel import map_trials
+from biteband_sim.online.best_sets import BestSetTable, load_best_sets
+from biteband_sim.online.config import ExperimentConfig, canonical_key, file_sha256
+from biteband_sim.online.errors import ExperimentInputError
+from biteband_sim.online.run_folder import FORMAT_NAME, FORMAT_VERSION, check_run_folder, write_json
+from biteband_sim.online.trial import TrialJob, TrialResult, run_trial
+
+SEEDING = ("world(food, generation) = SeedSequence(seed, spawn_key=(0, seed_index, FOOD_NAMES.index(food), "
+           "generation)); policy = SeedSequence(seed, spawn_key=(1, LEARNERS.index(learner), seed_index)); "
+           "pretraining subsample = SeedSequence(seed, spawn_key=(2,)); statistics = spawn_key (3, k)")
+RECORDED_SEED_INDEX = 0  # --record-dir records every try of seed index 0 of each learner
+
+
+def check_inputs(config: ExperimentConfig) -> tuple[BestSetTable, dict[str, Any]]:
+    """Fail before any work on a missing or mismatched input; returns the best sets and the
+    input fingerprints (paths and sha256) for config.json.
+
+    Raises:
+        ExperimentInputError, FeaturizerError: see the messages.
+    """
+    if not Path(config.checkpoint).is_file():
+        raise ExperimentInputError(f"checkpoint {config.checkpoint} does not exist (train one with "
+                                   "biteband train-featurizer, or pass --checkpoint PATH)")
+    from biteband_sim.online.trial import load_featurizer
+
+    featurizer = load_featurizer(config.checkpoint)  # refuses a corrupt file, in one line
+    inputs: dict[str, Any] = {
+        "checkpoint": {"path": config.checkpoint, "sha256": file_sha256(config.checkpoint),
+                       "dim": featurizer.dim,
+                       "excluded_foods": list(featurizer.meta.excluded_foods)},
+    }
+    if config.logged is not None and config.pretrain_foods:
+        if not Path(config.logged).is_file():
+            raise ExperimentInputError(f"logged data set {config.logged} does not exist (export it "
+                                       "with biteband export-features, or pass --logged PATH)")
+        inputs["logged"] = {"path": config.logged, "sha256": file_sha256(config.logged)}
+    best = load_best_sets(config.best_sets)
+    best.require(config.foods)
+    inputs["best_set_table"] = {"path": best.path, "sha256": best.sha256, "provenance": best.provenance}
+    return best, inputs
+
+
+def experiment_key(config: ExperimentConfig, inputs: dict[str, Any]) -> str:
+    """The identity of a run: config plus the content hashes of its inputs (paths aside)."""
+    cfg = config.to_dict()
+    for name in ("checkpoint", "logged", "best_sets"):
+        cfg.pop(name, None)
+    hashes = {k: v["sha256"] for k, v in inputs.items()}
+    return canonical_key({"config": cfg, "inputs": hashes})
+
+
+def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force: bool = False,
+                   record_dir: Path | None = None, progress: bool = True,
+                   command: str | None = None) -> dict[str, Any]:
+    """Run ``config`` into the run folder ``out``; returns the summary (also in summary.json).
+
+    Raises:
+        ExperimentInputError, FeaturizerError: a missing or mismatched input.
+        RunFolderError: ``out`` holds another experiment, or this one without ``force``.
+        OutputPathError: ``out`` or ``record_dir`` cannot be written.
+        ConfigError: ``workers < 1``.
+    """
+    from biteband_sim.errors import ConfigError, OutputPathError
+
+    if workers < 1:
+        raise ConfigError(f"workers must be >= 1, got {workers}")
+    if record_dir is not None and not Path(record_dir).is_dir():
+        raise OutputPathError(f"--record-dir {record_dir} does not exist")
+    best, inputs = check_inputs(config)
+    key = experiment_key(config, inputs)
+    out = Path(out)
+    check_run_folder(out, key, force)
+    for stale in ("attempts.parquet", "summary.json"):
+        (out / stale).unlink(missing_ok=True)  # a forced rerun never leaves old results beside new config
+    write_json(out / "config.json", {
+        "format": FORMAT_NAME, "format_version": FORMAT_VERSION, "experiment_key": key,
+        "package_version": biteband_sim.__version__, "command": command,
+        "config": config.to_dict(), "inputs": inputs, "schedule": list(config.schedule),
+        "max_tries": config.max_tries, "seeding": SEEDING,
+        "recorded": None if record_dir is None else {"dir": str(record_dir), "seed_index": RECORDED_SEED_INDEX},
+    })
+    jobs = [TrialJob(config, learner, s,
+                     str(record_dir) if record_dir is not None and s == RECORDED_SEED_INDEX else None)
+            for learner in config.learners for s in range(config.seeds)]
+    wall0 = time.perf_counter()
+    results: list[TrialResult] = map_trials(run_trial, jobs, workers,
+                                            f"{config.experiment} trials", progress)
+    wall_s = time.perf_counter() - wall0
+    rows = [row for res in results for row in res.rows]
+    from biteband_sim.online.table import write_attempts
+
+    write_attempts(rows, out / "attempts.parquet")
+    info = [{"learner": r.learner, "seed": r.seed_index, "completed": r.completed,
+             "stop_reason": r.stop_reason, "pretrain_rows": r.pretrain_rows,
+             "wall_time_s": r.wall_time_s} for r in results]
+    from biteband_sim.online.figures import write_figures
+    from biteband_sim.online.summary import summarize
+
+    summary = summarize(config, rows, best, info)
+    summary["timing"] = {"workers": workers, "wall_time_s": round(wall_s, 2),
+                         "trial_wall_time_s": [r.wall_time_s for r in results]}
+    summary["pretrain_rows"] = results[0].pretrain_rows if results else 0
+    figures = write_figures(config, summary, out)
+    summary["figures"] = [p.name for p in figures]
+    write_json(out / "summary.json", summary)
+    return summary

@@ -1,0 +1,87 @@
+"""The six learners of the experiments, built by name with the recorded hyper-parameters."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from biteband_sim.actions import N_ACTIONS
+from biteband_sim.bandit import EpsilonGreedy, Greedy, LinTS, LinUCB, Policy, SquareCB, UniformRandom
+from biteband_sim.errors import ConfigError, InvalidChoice
+from biteband_sim.online import defaults
+from biteband_sim.online.defaults import LEARNERS
+
+LABELS: dict[str, str] = {
+    "greedy": "greedy", "epsilon_greedy": "epsilon-greedy", "linucb": "LinUCB",
+    "lints": "LinTS", "squarecb": "SquareCB", "uniform": "uniform random",
+}
+
+
+@dataclass(frozen=True)
+class LearnerParams:
+    """Hyper-parameters of every learner (defaults: the paper's, see ``defaults``)."""
+
+    lam: float = defaults.LAMBDA
+    epsilon: float = defaults.EPSILON
+    alpha: float = defaults.ALPHA
+    lints_v: float = defaults.LINTS_V
+    squarecb_gamma_scale: float = defaults.SQUARECB_GAMMA_SCALE
+    squarecb_gamma_exponent: float = defaults.SQUARECB_GAMMA_EXPONENT
+
+    def __post_init__(self) -> None:
+        if not self.lam > 0:
+            raise ConfigError(f"lambda must be > 0, got {self.lam}")
+        if not 0 <= self.epsilon < 1:
+            raise ConfigError(f"epsilon must be in [0, 1), got {self.epsilon}")
+        if not self.alpha >= 0:
+            raise ConfigError(f"alpha must be >= 0, got {self.alpha}")
+
+    def to_dict(self) -> dict[str, Any]:
+        return {**asdict(self), "source": defaults.HYPERPARAMETER_SOURCE}
+
+
+def check_learners(names: tuple[str, ...] | list[str]) -> tuple[str, ...]:
+    """Validate learner names; returns them in the canonical order, without repeats.
+
+    Raises:
+        InvalidChoice: an unknown name (the message lists the valid ones).
+        ConfigError: no learner at all.
+    """
+    names = tuple(names)
+    if not names:
+        raise ConfigError(f"give at least one learner; valid: {', '.join(LEARNERS)}")
+    for name in names:
+        if name not in LEARNERS:
+            raise InvalidChoice("learner", name, LEARNERS)
+    return tuple(n for n in LEARNERS if n in names)
+
+
+def make_policy(name: str, dim: int, params: LearnerParams, rng: np.random.Generator) -> Policy:
+    """A fresh policy (theta = 0) called ``name`` over ``dim`` features, drawing from ``rng``."""
+    common = {"n_actions": N_ACTIONS, "dim": int(dim), "lam": params.lam, "seed": rng}
+    if name == "greedy":
+        return Greedy(**common)
+    if name == "epsilon_greedy":
+        return EpsilonGreedy(**common, epsilon=params.epsilon)
+    if name == "linucb":
+        return LinUCB(**common, alpha=params.alpha)
+    if name == "lints":
+        return LinTS(**common, v=params.lints_v)
+    if name == "squarecb":
+        return SquareCB(**common, gamma_scale=params.squarecb_gamma_scale,
+                        gamma_exponent=params.squarecb_gamma_exponent)
+    if name == "uniform":
+        return UniformRandom(**common)
+    raise InvalidChoice("learner", name, LEARNERS)
+
+
+def learner_estimates(policy: Policy, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """The policy's current cost estimates theta_a . phi, (K,), and for LinUCB its lower
+    confidence bounds on the cost, (K,) (None for the other learners). No randomness used."""
+    x = np.asarray(phi, dtype=np.float64)
+    estimates = np.asarray(policy.oracle.predict(x), dtype=np.float64)
+    bounds = np.asarray(policy.lower_bounds(x), dtype=np.float64) \
+        if isinstance(policy, LinUCB) else None
+    return estimates, bounds

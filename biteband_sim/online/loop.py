@@ -1,0 +1,156 @@
+"""The online loop, Algorithm 1 of Gordon et al. 2020 run physically in the simulator.
+
+Per try: the food's world moves to the view pose and perceives its item (render, detect, crop),
+the featurizer maps the crop to phi (the learner never sees the food's name), the policy
+explores and draws a strategy, the simulator executes it, the binary loss (0 success, 1
+failure) is fed back with the drawn action's propensity. A discarded attempt (fewer than two
+tines touched the item, or no item detected) is logged but neither counted nor learned from,
+and the same schedule step is tried again. The schedule counts counted attempts only; at most
+``max_tries`` tries are made, and a trial that hits that cap ends early with the reason logged.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+from biteband_sim.actions import ACTIONS
+from biteband_sim.bandit import Policy
+from biteband_sim.errors import ConfigError
+from biteband_sim.online.learners import learner_estimates
+from biteband_sim.online.worlds import FoodWorlds
+
+SUCCESS_LOSS = 0.0
+FAILURE_LOSS = 1.0
+
+Featurize = Callable[[Any], np.ndarray]
+
+
+class RecorderHook(Protocol):
+    """Optional per-attempt recording (see ``biteband_sim.online.recording``)."""
+
+    def open(self, step: int, food: str, sim: Any) -> Any | None: ...
+
+    def log_learner(self, recorder: Any, estimates: np.ndarray, bounds: np.ndarray | None,
+                    probs: np.ndarray, action: int) -> None: ...
+
+    def close(self, recorder: Any, failed: bool) -> None: ...
+
+
+@dataclass(frozen=True)
+class AttemptRow:
+    """One try of the loop (a row of ``attempts.parquet``)."""
+
+    step: int  # try index in the trial, 0-based, discards included
+    counted_step: int  # index among counted attempts (-1 for a discarded try)
+    counted: bool
+    food: str
+    item: int  # the food's item id within the trial
+    action: int
+    action_name: str
+    probs: tuple[float, ...]
+    loss: float | None  # None for a discarded try
+    outcome: str
+    reason: str
+    tines_touched: int
+    replaced: str  # why the item was replaced after this try ("" if it stays)
+    features_checksum: str
+    cost_estimates: tuple[float, ...]  # theta_a . phi before the choice
+    cost_lower_bounds: tuple[float, ...] | None  # LinUCB only
+    world_seed: int
+    wall_time_s: float
+
+
+@dataclass
+class TrialLog:
+    """Everything one trial produced."""
+
+    rows: list[AttemptRow] = field(default_factory=list)
+    completed: bool = True
+    stop_reason: str = ""
+
+    @property
+    def counted_rows(self) -> list[AttemptRow]:
+        return [r for r in self.rows if r.counted]
+
+
+def run_online(policy: Policy, featurize: Featurize, worlds: FoodWorlds, schedule: Sequence[str],
+               max_tries: int, recorder: RecorderHook | None = None,
+               checksum: Callable[[np.ndarray], str] | None = None) -> TrialLog:
+    """Run ``schedule`` (one food per counted attempt) with ``policy``; return the log.
+
+    Args:
+        policy: the learner (its state is updated in place).
+        featurize: context -> (d,) features with d = ``policy.dim``.
+        worlds: the trial's persistent per-food worlds.
+        schedule: foods of the counted attempts, in order.
+        max_tries: cap on tries (discards included), >= len(schedule).
+        recorder: optional per-attempt recording hook.
+        checksum: phi -> short hex digest logged per try (default: SHA-256 of float32 bytes).
+
+    Raises:
+        ConfigError: ``max_tries`` below the schedule's length or a feature vector of the
+            wrong dimension.
+    """
+    if max_tries < len(schedule):
+        raise ConfigError(f"max_tries ({max_tries}) must be >= the schedule length ({len(schedule)})")
+    digest = checksum or _checksum
+    log = TrialLog()
+    counted = 0
+    while counted < len(schedule):
+        step = len(log.rows)
+        if step >= max_tries:
+            log.completed = False
+            log.stop_reason = (f"try cap reached: {max_tries} tries made, {counted} of "
+                               f"{len(schedule)} counted (too many discarded attempts)")
+            break
+        food = schedule[counted]
+        sim = worlds.sim(food)
+        item = worlds.item_index(food)
+        wall0 = time.perf_counter()
+        ctx = sim.observe_context()
+        phi = np.asarray(featurize(ctx), dtype=np.float64)
+        if phi.shape != (policy.dim,):
+            raise ConfigError(f"featurizer gave shape {phi.shape}, the learner needs ({policy.dim},)")
+        estimates, bounds = learner_estimates(policy, phi)
+        action, probs = policy.choose(phi)
+        rec_handle = recorder.open(step, food, sim) if recorder is not None else None
+        if rec_handle is not None:
+            recorder.log_learner(rec_handle, estimates, bounds, probs, action)
+        try:
+            record = sim.attempt(ACTIONS[action], recorder=rec_handle, context=ctx)
+        except BaseException:
+            if rec_handle is not None:
+                recorder.close(rec_handle, failed=True)
+            raise
+        if rec_handle is not None:
+            recorder.close(rec_handle, failed=False)
+        is_counted = record.outcome != "discarded"
+        loss = None
+        if is_counted:
+            loss = SUCCESS_LOSS if record.outcome == "success" else FAILURE_LOSS
+            policy.learn(phi, action, loss, float(probs[action]))
+        replaced = worlds.after_attempt(food, record)
+        log.rows.append(AttemptRow(
+            step=step, counted_step=counted if is_counted else -1, counted=is_counted,
+            food=food, item=item, action=action, action_name=ACTIONS[action].name,
+            probs=tuple(float(p) for p in probs), loss=loss, outcome=record.outcome,
+            reason=record.reason, tines_touched=int(record.tines_touched), replaced=replaced,
+            features_checksum=digest(phi),
+            cost_estimates=tuple(float(e) for e in estimates),
+            cost_lower_bounds=None if bounds is None else tuple(float(b) for b in bounds),
+            world_seed=int(sim.seed), wall_time_s=round(time.perf_counter() - wall0, 4)))
+        if is_counted:
+            counted += 1
+    return log
+
+
+def _checksum(phi: np.ndarray) -> str:
+    import hashlib
+
+    data = np.ascontiguousarray(np.asarray(phi, dtype="<f4")).tobytes()
+    return hashlib.sha256(data).hexdigest()[:16]

@@ -1,0 +1,83 @@
+"""One trial (one learner, one seed index) as a pure function, for the worker pool.
+
+``run_trial(TrialJob)`` builds the learner from its seed, pretrains it if the experiment says
+so, builds the trial's per-food worlds and runs the online loop. The featurizer and the
+pretrained oracle are loaded once per process. Results depend only on the job, never on the
+process or the number of workers.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from biteband_sim.online.config import ExperimentConfig
+from biteband_sim.online.learners import make_policy
+from biteband_sim.online.seeding import policy_generator
+
+_FEATURIZERS: dict[str, Any] = {}
+
+
+@dataclass(frozen=True)
+class TrialJob:
+    config: ExperimentConfig
+    learner: str
+    seed_index: int
+    record_dir: str | None = None  # recordings of this trial's attempts go here (None: none)
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    learner: str
+    seed_index: int
+    rows: list[dict[str, Any]]
+    completed: bool
+    stop_reason: str
+    pretrain_rows: int
+    wall_time_s: float
+
+
+def load_featurizer(path: str) -> Any:
+    """The checkpoint's ``Featurizer``, loaded once per process, torch on one thread."""
+    if path not in _FEATURIZERS:
+        import torch
+
+        from biteband_sim.features import Featurizer
+
+        torch.set_num_threads(1)  # one trial per core; results do not depend on the count
+        _FEATURIZERS.clear()
+        _FEATURIZERS[path] = Featurizer.load(path)
+    return _FEATURIZERS[path]
+
+
+def run_trial(job: TrialJob) -> TrialResult:
+    """Run one trial; raises what the loop raises (typed ``BitebandError`` on bad input)."""
+    from biteband_sim.online.loop import run_online
+    from biteband_sim.online.worlds import FoodWorlds
+
+    wall0 = time.perf_counter()
+    cfg = job.config
+    featurizer = load_featurizer(cfg.checkpoint)
+    policy = make_policy(job.learner, featurizer.dim, cfg.params,
+                         policy_generator(cfg.seed, job.learner, job.seed_index))
+    n_pretrain = 0
+    if cfg.pretrain_foods:
+        from biteband_sim.online.pretrain import install_oracle, pretrained_oracle
+
+        oracle, n_pretrain = pretrained_oracle(cfg.logged, cfg.pretrain_foods, cfg.pretrain_rows,
+                                               cfg.seed, featurizer.dim, cfg.params.lam)
+        install_oracle(policy, oracle)
+    worlds = FoodWorlds(cfg.seed, job.seed_index, cfg.stuck_discards, background=cfg.background)
+    hook = None
+    if job.record_dir is not None:
+        from biteband_sim.online.recording import LearnerRecording
+
+        hook = LearnerRecording(job.record_dir, job.learner, job.seed_index)
+    try:
+        log = run_online(policy, featurizer.featurize, worlds, cfg.schedule, cfg.max_tries, hook)
+    finally:
+        worlds.close()
+    rows = [{"learner": job.learner, "seed": job.seed_index, **asdict(r)} for r in log.rows]
+    return TrialResult(job.learner, job.seed_index, rows, log.completed, log.stop_reason,
+                       n_pretrain, round(time.perf_counter() - wall0, 3))

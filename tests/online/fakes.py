@@ -1,0 +1,58 @@
+"""Scripted stand-ins for the simulator: outcomes per food come from a script, no physics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class FakeRecord:
+    outcome: str
+    reason: str
+    tines_touched: int
+    item_replaced: bool
+
+
+@dataclass
+class FakeContext:
+    food: str
+    item: int
+
+
+class FakeSim:
+    """Outcome of a try = ``script[food][n]`` ('s' success, 'f' failure, 'd' discarded); a
+    success replaces the item at the next observation, as the real simulator does."""
+
+    def __init__(self, food: str, seed: int, script: dict[str, str]) -> None:
+        self.food, self.seed, self.script = food, seed, script
+        self.tries = 0
+        self.item = 0
+        self._pending = False
+        self.actions: list[int] = []
+        self.closed = False
+
+    def observe_context(self) -> FakeContext:
+        if self._pending:
+            self.item += 1
+            self._pending = False
+        return FakeContext(self.food, self.item)
+
+    def attempt(self, action, recorder=None, context=None) -> FakeRecord:  # type: ignore[no-untyped-def]
+        code = self.script[self.food][self.tries % len(self.script[self.food])]
+        self.tries += 1
+        self.actions.append(action.action_id)
+        outcome = {"s": "success", "f": "failure", "d": "discarded"}[code]
+        if outcome == "success":
+            self._pending = True
+        return FakeRecord(outcome, outcome, 0 if code == "d" else 4, outcome == "success")
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def featurize(ctx: FakeContext) -> np.ndarray:
+    """A distinct feature vector per food (d = 4)."""
+    table = {"apple": [1.0, 0, 0, 0.2], "banana": [0, 1.0, 0, 0.2], "grape": [0, 0, 1.0, 0.2]}
+    return np.array(table[ctx.food])

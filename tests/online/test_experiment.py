@@ -1,0 +1,123 @@
+"""A short Experiment 1 end to end in the physics: run folder, determinism, worker count."""
+
+import json
+
+import pytest
+
+from biteband_sim.cli import main
+from biteband_sim.online.config import exp1_config
+from biteband_sim.online.experiment import run_experiment
+from biteband_sim.online.table import WALL_TIME_COLUMNS, read_attempts
+
+
+def _config(ckpt, best, **kw):
+    return exp1_config(cycles=1, learners=("greedy", "linucb"), seeds=1, checkpoint=str(ckpt),
+                       best_sets=str(best), **kw)
+
+
+@pytest.fixture(scope="module")
+def run_a(tiny_checkpoint, best_sets_file, tmp_path_factory):
+    out = tmp_path_factory.mktemp("exp1") / "a"
+    summary = run_experiment(_config(tiny_checkpoint, best_sets_file), out, workers=1, progress=False)
+    return out, summary
+
+
+def test_the_run_folder_holds_config_table_summary_and_figure(run_a, tiny_checkpoint):
+    out, summary = run_a
+    assert {p.name for p in out.iterdir()} == {"config.json", "attempts.parquet", "summary.json",
+                                              "fig6_cumulative_loss.png"}
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["inputs"]["checkpoint"]["dim"] == 8 and len(cfg["inputs"]["checkpoint"]["sha256"]) == 64
+    assert cfg["schedule"] == ["apple", "banana", "grape"] and cfg["config"]["params"]["lam"] == 100.0
+    assert "Wilson" in summary["best_set_definition"]
+    rows = read_attempts(out / "attempts.parquet")
+    for learner in ("greedy", "linucb"):
+        counted = [r for r in rows if r["learner"] == learner and r["counted"]]
+        assert [r["food"] for r in counted] == ["apple", "banana", "grape"]
+        assert summary["learners"][learner]["cumulative_loss"]["mean"] == sum(r["loss"] for r in counted)
+    for r in rows:
+        assert (r["loss"] is None) == (not r["counted"]) == (r["outcome"] == "discarded")
+        assert r["replaced"] in ("", "success", "left_plate", "stuck")
+        assert (r["replaced"] == "success") == (r["outcome"] == "success")
+        assert len(r["probs"]) == 6 and (r["cost_lower_bounds"] is None) == (r["learner"] != "linucb")
+
+
+def test_recordings_hold_the_learners_estimates(tiny_checkpoint, best_sets_file, tmp_path):
+    from biteband_sim.online.config import ExperimentConfig
+
+    cfg = ExperimentConfig("exp1", (("banana", 1),), learners=("linucb",), seeds=1,
+                           checkpoint=str(tiny_checkpoint), best_sets=str(best_sets_file))
+    (tmp_path / "rec").mkdir()
+    run_experiment(cfg, tmp_path / "run", progress=False, record_dir=tmp_path / "rec")
+    rows = read_attempts(tmp_path / "run" / "attempts.parquet")
+    files = sorted((tmp_path / "rec").glob("*.rrd"))
+    assert [f.name for f in files] == [f"linucb_seed000_try{r['step']:03d}_banana.rrd" for r in rows]
+    from rerun.chunk import RrdReader
+
+    paths = {chunk.entity_path for chunk in RrdReader(files[-1]).stream().to_chunks()}
+    assert "/learner/success_ucb/TA-90" in paths and "/learner/cost_estimate/VS-0" in paths
+
+
+def test_same_seed_same_table_whatever_the_number_of_workers(run_a, tiny_checkpoint, best_sets_file, tmp_path):
+    out_a, _ = run_a
+    run_experiment(_config(tiny_checkpoint, best_sets_file), tmp_path / "b", workers=2, progress=False)
+
+    def strip(rows):
+        return [{k: v for k, v in r.items() if k not in WALL_TIME_COLUMNS} for r in rows]
+
+    assert strip(read_attempts(out_a / "attempts.parquet")) == strip(read_attempts(tmp_path / "b" / "attempts.parquet"))
+
+
+def test_cli_refuses_a_folder_with_a_different_experiment(run_a, tiny_checkpoint, best_sets_file, capsys):
+    out, _ = run_a
+    base = ["exp1", "--cycles", "1", "--learners", "greedy,linucb", "--seeds", "1",
+            "--checkpoint", str(tiny_checkpoint), "--best-sets", str(best_sets_file),
+            "--out", str(out), "--no-progress"]
+    assert main([*base, "--seed", "7"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "different experiment" in err and len(err.splitlines()) == 1
+    assert main(base) == 2
+    assert "--force" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["exp1", "--learners", "greedy,thompson"], "unknown learner 'thompson'; valid: greedy"),
+    (["exp2", "--food", "kiwi"], "unknown Experiment 2 food 'kiwi'; valid: banana, carrot"),
+    (["exp1", "--checkpoint", "missing/nothing.pt"], "checkpoint missing/nothing.pt does not exist"),
+    (["exp2", "--food", "banana", "--checkpoint", "missing/x.pt"], "checkpoint missing/x.pt does not exist"),
+])
+def test_bad_input_is_one_line_and_exit_2(argv, message, tmp_path, capsys):
+    assert main([*argv, "--out", str(tmp_path / "o"), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists()
+
+
+def test_exp2_without_its_logged_data_is_refused(tiny_checkpoint, best_sets_file, tmp_path, capsys):
+    argv = ["exp2", "--food", "banana", "--checkpoint", str(tiny_checkpoint), "--logged",
+            str(tmp_path / "none.npz"), "--best-sets", str(best_sets_file), "--out", str(tmp_path / "o")]
+    assert main(argv) == 2
+    assert "logged data set" in capsys.readouterr().err
+
+
+def test_a_short_experiment_2_pretrains_and_draws_figures_7_and_8(tiny_checkpoint, best_sets_file, tmp_path):
+    import numpy as np
+
+    from biteband_sim.bandit import LoggedDataset, save_dataset
+    from biteband_sim.online.config import exp2_config
+    from biteband_sim.online.defaults import PAPER_16
+
+    rng = np.random.default_rng(0)
+    n = 120
+    logged = tmp_path / "logged.npz"
+    save_dataset(LoggedDataset(features=rng.random((n, 8)), food=np.arange(n) % 16, food_names=PAPER_16,
+                               action=rng.integers(0, 6, n), loss=rng.integers(0, 2, n).astype(float),
+                               propensity=np.full(n, 1 / 6)), logged)
+    cfg = exp2_config("banana", blocks=(("banana", 1), ("grape", 1), ("banana", 1)), learners=("linucb",),
+                      seeds=1, checkpoint=str(tiny_checkpoint), logged=str(logged), best_sets=str(best_sets_file))
+    summary = run_experiment(cfg, tmp_path / "run", progress=False)
+    assert summary["pretrain_rows"] == int(np.sum(np.arange(n) % 16 != PAPER_16.index("banana")))
+    assert {"fig7_cumulative_loss.png", "fig8_ucb_per_pitch.png"} <= {p.name for p in (tmp_path / "run").iterdir()}
+    assert [b["food"] for b in summary["learners"]["linucb"]["blocks"]] == ["banana", "grape", "banana"]
+    ucb = summary["fig8"]["success_ucb_per_pitch"]
+    assert set(ucb) == {"VS", "TV", "TA"} and all(len(v) == 3 for v in ucb.values())

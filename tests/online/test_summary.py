@@ -1,0 +1,46 @@
+"""The summary on a hand-made attempts log (no physics)."""
+
+import pytest
+
+from biteband_sim.online.best_sets import load_best_sets
+from biteband_sim.online.config import exp1_config
+from biteband_sim.online.report import format_summary
+from biteband_sim.online.summary import summarize
+
+# Best sets of the hand-made table: apple {TV-90 = 3}, banana {TA-0 = 4, TA-90 = 5}, grape {VS-0 = 0, VS-90 = 1}.
+
+
+def _row(learner, seed, counted_step, food, action, loss, step=None):
+    return {"learner": learner, "seed": seed, "step": counted_step if step is None else step,
+            "counted_step": counted_step, "counted": loss is not None, "food": food, "action": action,
+            "loss": loss, "outcome": "discarded" if loss is None else ("success" if loss == 0 else "failure")}
+
+
+def _rows():
+    foods = ["apple", "banana", "grape"] * 2
+    # greedy seed 0: wrong on the first apple and banana, right after; seed 1: right from the start
+    # except grape's last attempt.
+    s0 = [(0, 1.0), (0, 1.0), (0, 0.0), (3, 0.0), (4, 0.0), (1, 0.0)]
+    s1 = [(3, 0.0), (5, 0.0), (1, 0.0), (3, 0.0), (4, 0.0), (2, 1.0)]
+    rows = [_row("greedy", 0, i, f, a, l) for i, (f, (a, l)) in enumerate(zip(foods, s0))]
+    rows.insert(1, {**_row("greedy", 0, -1, "banana", 2, None, step=1)})  # a discard, not counted
+    rows += [_row("greedy", 1, i, f, a, l) for i, (f, (a, l)) in enumerate(zip(foods, s1))]
+    return rows
+
+
+def test_summary_of_a_hand_made_log(best_sets_file):
+    cfg = exp1_config(cycles=2, learners=("greedy",), seeds=2, best_sets=str(best_sets_file))
+    s = summarize(cfg, _rows(), load_best_sets(best_sets_file), [])
+    g = s["learners"]["greedy"]
+    assert g["cumulative_loss_per_seed"] == [2.0, 1.0]
+    assert g["cumulative_loss"]["mean"] == pytest.approx(1.5)
+    assert g["curve"]["mean"][:2] == [0.5, 1.0]
+    assert g["discarded_tries"] == 1
+    conv = g["convergence"]
+    assert conv["apple"]["attempt_per_seed"] == [1, 0] and conv["apple"]["failures_before_per_seed"] == [1, 0]
+    assert conv["banana"]["attempt_per_seed"] == [1, 0] and conv["banana"]["counted_step_per_seed"] == [2, 0]
+    assert conv["grape"]["attempt_per_seed"] == [0, 2] and conv["grape"]["converged_fraction"] == 0.5
+    assert g["convergence_all_foods"]["counted_step_per_seed"] == [2, 6]
+    claims = [c for c in s["paper_claims"] if "converges on grape" in c["claim"]]
+    assert claims and claims[0]["holds"] is False
+    assert "greedy" in format_summary(s)
