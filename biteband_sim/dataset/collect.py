@@ -213,7 +213,8 @@ def collect(root: str | Path, config: CollectConfig, attempt_config: Any = None,
                 for p in plans]
         workers = max(1, min(config.workers, len(jobs)))
         summaries: Sequence[ChunkSummary] = map_trials(
-            collect_chunk, jobs, workers, desc=f"collect ({len(jobs)} chunks)", progress=progress)
+            collect_chunk, jobs, workers, desc=f"collect ({len(jobs)} chunks)", progress=progress,
+            unit="chunk")
     collected = sum(s.rows for s in summaries)
     outcomes: Counter[str] = Counter()
     for s in summaries:

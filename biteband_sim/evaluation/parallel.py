@@ -15,16 +15,17 @@ R = TypeVar("R")
 
 
 def map_trials(fn: Callable[[T], R], items: Sequence[T], workers: int, desc: str,
-               progress: bool = True) -> list[R]:
+               progress: bool = True, unit: str = "attempt") -> list[R]:
     """``[fn(x) for x in items]``, spread over ``workers`` processes (1: in this process).
 
-    ``fn`` must be a module-level function (it is pickled). The progress bar goes to stderr.
+    ``fn`` must be a module-level function (it is pickled). The progress bar goes to stderr and
+    counts ``unit``s (one per item).
     """
     if workers < 1:
         raise ConfigError(f"workers must be >= 1, got {workers}")
     from tqdm import tqdm
 
-    bar = tqdm(total=len(items), desc=desc, unit="attempt", file=sys.stderr,
+    bar = tqdm(total=len(items), desc=desc, unit=unit, file=sys.stderr,
                disable=not progress, dynamic_ncols=True)
     try:
         if workers == 1:

@@ -102,7 +102,8 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
             for learner in config.learners for s in range(config.seeds)]
     wall0 = time.perf_counter()
     results: list[TrialResult] = map_trials(run_trial, jobs, workers,
-                                            f"{config.experiment} trials", progress)
+                                            f"{config.experiment} trials", progress,
+                                            unit="trial")
     wall_s = time.perf_counter() - wall0
     rows = [row for res in results for row in res.rows]
     from biteband_sim.online.table import write_attempts
