@@ -403,11 +403,23 @@ class Simulator:
                                            command.speed_m_s, dt_ctrl)
             pose = (setpoint.pos_m.tobytes(), setpoint.R_world_tool.tobytes())
             if pose != ik_pose:  # a still set-point keeps its converged joint targets
-                result = self.ik.solve(self._q_cmd, setpoint.pos_m, setpoint.R_world_tool,
-                                       dt_ctrl)
-                bad = (result.position_error_m > IK_FAILURE_ERROR_M
-                       or not np.isfinite(result.q_rad).all())
-                if bad:
+                try:
+                    result = self.ik.solve(self._q_cmd, setpoint.pos_m, setpoint.R_world_tool,
+                                           dt_ctrl)
+                except PlanningError as exc:
+                    # No QP solution this tick (e.g. the start posture is outside the joint
+                    # limits after a violent contact): the arm holds its targets; a few in a
+                    # row end the attempt as a planning failure.
+                    ik_misses += 1
+                    if ik_misses >= IK_FAILURE_TICKS and planning_error is None:
+                        planning_error = f"ik_failed: {exc}"
+                    ik_pose = None
+                    result = None
+                bad = result is not None and (result.position_error_m > IK_FAILURE_ERROR_M
+                                              or not np.isfinite(result.q_rad).all())
+                if result is None:
+                    pass
+                elif bad:
                     ik_misses += 1
                     if ik_misses >= IK_FAILURE_TICKS and planning_error is None:
                         planning_error = (
@@ -415,9 +427,10 @@ class Simulator:
                             f"from the set-point after {ik_misses} ticks")
                 else:
                     ik_misses = 0
-                ik_pose = pose if result.converged else None
-                self._q_cmd = result.q_rad
-                d.ctrl[self._act] = self._q_cmd
+                if result is not None:
+                    ik_pose = pose if result.converged else None
+                    self._q_cmd = result.q_rad
+                    d.ctrl[self._act] = self._q_cmd
             guard = plan.skewer_force_n if command.phase in GUARDED_PHASES else None
             peak_wrench, tripped = self._advance_physics(n_sub, guard)
             if tripped:

@@ -75,3 +75,23 @@ def test_a_success_replaces_the_item_when_the_next_attempt_starts():
     assert sim.skewer.tines_pierced >= 2  # the world is left as the attempt ended
     sim.attempt(parse_action("VS-90"))
     assert sim.item is not held_item
+
+
+def test_an_ik_without_solution_mid_motion_ends_the_attempt_as_a_planning_failure(monkeypatch):
+    from biteband_sim.control.ik import ArmIK
+    from biteband_sim.errors import PlanningError
+
+    sim = Simulator("apple", 0)
+    real_solve = ArmIK.solve
+    calls = {"n": 0}
+
+    def failing_after_reach_checks(self, *args, **kwargs):
+        calls["n"] += 1
+        if kwargs.get("max_iterations") is None and calls["n"] > 12:  # a motion-time solve
+            raise PlanningError("IK QP has no solution: scripted")
+        return real_solve(self, *args, **kwargs)
+
+    monkeypatch.setattr(ArmIK, "solve", failing_after_reach_checks)
+    record = sim.attempt(parse_action("VS-0"))
+    assert record.outcome in ("discarded", "failure")
+    assert "ik_failed" in record.reason
