@@ -79,7 +79,9 @@ def localize(depth_window_m: np.ndarray, window_origin_px: tuple[int, int],
         config: ``foreground_min_m``.
 
     Returns:
-        The estimate, or None if the box holds too few foreground points.
+        The estimate, or None if the box holds too few depth readings. When too few of them
+        stand above the support (a flat leaf), the item is taken to lie flat on the support
+        over the whole box.
     """
     wx0, wy0 = window_origin_px
     vv, uu = np.nonzero(depth_window_m > 0.0)
@@ -99,7 +101,10 @@ def localize(depth_window_m: np.ndarray, window_origin_px: tuple[int, int],
     fg = in_box & (height > threshold)
     n = int(fg.sum())
     if n < MIN_FOREGROUND_POINTS:
-        return None
+        # A flat item (a leaf: 0.3-1 mm) does not stand out of the depth noise: it lies on
+        # the support, so it is located where its detection box meets the support surface.
+        fg = in_box
+        n = int(fg.sum())
     p = pts[fg]
     xy = p[:, :2].mean(axis=0)
     top_z = float(np.percentile(p[:, 2], TOP_PERCENTILE))

@@ -148,3 +148,15 @@ def test_a_context_from_an_earlier_item_is_refused():
 
     with pytest.raises(ConfigError, match="stale"):
         sim.attempt(parse_action("VS-0"), context=dataclasses.replace(ctx))
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_flat_leaf_is_located_on_the_plate_where_its_box_is(seed):
+    # A spinach leaf (~0.5 mm) does not stand out of the depth noise: it is located where its
+    # detection box meets the support, not reported as "not detected".
+    sim = Simulator("spinach", seed)
+    ctx = sim.observe_context()
+    assert ctx.detected
+    centre, _, _ = _true_pose(sim)
+    assert np.linalg.norm(ctx.centre_m[:2] - centre[:2]) < 10e-3
+    assert abs(ctx.top_z_m - centre[2]) < 5e-3
