@@ -8,7 +8,12 @@ import pytest
 from biteband_sim.actions import parse_action
 from biteband_sim.foods.apple import APPLE_MATERIAL, Apple
 from biteband_sim.foods.base import FoodItem
+from biteband_sim.perception.config import PerceptionConfig
 from biteband_sim.runner.simulator import AttemptConfig, Simulator
+
+# These tests are about the skewer physics: the strategies aim from the item's true pose (plus
+# the small aim noise), not from the camera, whose errors have tests of their own.
+GROUND_TRUTH = PerceptionConfig(mode="ground_truth")
 
 
 class _Variant(Apple):
@@ -22,7 +27,7 @@ class _Variant(Apple):
 
 
 def _attempt(food, action="VS-90", seed=0):
-    sim = Simulator(food, seed, AttemptConfig(ft_noise=False))
+    sim = Simulator(food, seed, AttemptConfig(ft_noise=False, perception=GROUND_TRUTH))
     return sim, sim.attempt(parse_action(action))
 
 
@@ -75,8 +80,8 @@ class _Shape(Apple):
 
 def _steady(food, action, seed=0):
     """An attempt with a near-perfect aim, for mechanism tests that must not hinge on noise."""
-    sim = Simulator(food, seed, AttemptConfig(ft_noise=False, aim_noise_m=1e-4,
-                                              axis_noise_rad=1e-3))
+    sim = Simulator(food, seed, AttemptConfig(ft_noise=False, perception=GROUND_TRUTH,
+                                              aim_noise_m=1e-4, axis_noise_rad=1e-3))
     return sim, sim.attempt(parse_action(action))
 
 
@@ -104,7 +109,8 @@ def test_a_ball_rolls_away_from_an_angled_push_but_not_from_a_vertical_one():
     food = _Shape(ConvexPart(np.asarray(ball.vertices), np.asarray(ball.faces)), hard_ball)
     moved = {}
     for action in ("TA-0", "VS-0"):
-        sim = Simulator(food, 0, AttemptConfig(ft_noise=False, aim_noise_m=1e-4))
+        sim = Simulator(food, 0, AttemptConfig(ft_noise=False, perception=GROUND_TRUTH,
+                                                  aim_noise_m=1e-4))
         body = sim.model.body(sim.scene.names.food_body).id
         start = sim.data.xpos[body].copy()
         record = sim.attempt(parse_action(action))
