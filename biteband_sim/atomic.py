@@ -53,3 +53,20 @@ def atomic_write(path: str | Path, mode: str = "wb") -> Iterator[IO]:  # type: i
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+
+
+def check_output_file(path: Path | None, suffix: str | None = None) -> None:
+    """Fail before any work if ``path`` cannot be written as ``--out`` (a wrong ``suffix``, a
+    missing or read-only folder, a folder in its place); None passes."""
+    if path is None:
+        return
+    path = Path(path)
+    if suffix is not None and path.suffix != suffix:
+        raise OutputPathError(f"--out {path} must end in {suffix}")
+    folder = path.parent if str(path.parent) else Path(".")
+    if path.is_dir():
+        raise OutputPathError(f"--out {path} is a folder; give a file path")
+    if not folder.is_dir():
+        raise OutputPathError(f"--out {path}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise OutputPathError(f"--out {path}: folder {folder} is not writable")

@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from pathlib import Path
 
 from biteband_sim.actions import ACTION_NAMES, parse_action
-from biteband_sim.atomic import atomic_write
-from biteband_sim.errors import BitebandError, ConfigError, OutputPathError
+from biteband_sim.atomic import atomic_write, check_output_file
+from biteband_sim.errors import BitebandError, ConfigError
 from biteband_sim.foods import FOOD_NAMES, get_food
 
 EXIT_OK = 0
@@ -19,19 +18,6 @@ EXIT_USAGE = 2
 
 def _csv_list(text: str) -> tuple[str, ...]:
     return tuple(x.strip() for x in text.split(",") if x.strip())
-
-
-def check_output_file(path: Path | None) -> None:
-    """Fail before any work if ``path`` cannot be written (missing folder, a folder, read-only)."""
-    if path is None:
-        return
-    folder = path.parent if str(path.parent) else Path(".")
-    if path.is_dir():
-        raise OutputPathError(f"--out {path} is a folder; give a file path")
-    if not folder.is_dir():
-        raise OutputPathError(f"--out {path}: folder {folder} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise OutputPathError(f"--out {path}: folder {folder} is not writable")
 
 
 def write_text_atomic(path: Path, text: str) -> None:

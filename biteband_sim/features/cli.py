@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from pathlib import Path
 
-from biteband_sim.errors import BitebandError, ConfigError, OutputPathError
+from biteband_sim.atomic import check_output_file
+from biteband_sim.errors import BitebandError, ConfigError
 from biteband_sim.features.defaults import (DEFAULT_BATCH_SIZE, DEFAULT_DIM, DEFAULT_EPOCHS,
                                            DEFAULT_EXPORT_MAX_MB, DEFAULT_NUM_THREADS,
                                            DEFAULT_VAL_FRACTION)
@@ -32,18 +32,6 @@ def _fail(message: object) -> int:
 
 def _csv(text: str) -> tuple[str, ...]:
     return tuple(x.strip() for x in text.split(",") if x.strip())
-
-
-def _check_out(path: Path, suffix: str) -> None:
-    if path.suffix != suffix:
-        raise OutputPathError(f"--out {path} must end in {suffix}")
-    folder = path.parent if str(path.parent) else Path(".")
-    if path.is_dir():
-        raise OutputPathError(f"--out {path} is a folder; give a file path")
-    if not folder.is_dir():
-        raise OutputPathError(f"--out {path}: folder {folder} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise OutputPathError(f"--out {path}: folder {folder} is not writable")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -112,7 +100,7 @@ def _run_train(args: argparse.Namespace) -> int:
         config = TrainConfig(dim=args.dim, epochs=args.epochs, batch_size=args.batch_size, seed=args.seed,
                              val_fraction=args.val_fraction, max_train=args.max_train,
                              exclude=_csv(args.exclude), num_threads=args.threads)
-        _check_out(args.out, ".pt")
+        check_output_file(args.out, ".pt")
         from biteband_sim.dataset.reader import AttemptDataset
 
         dataset = AttemptDataset.open(args.data)
@@ -173,7 +161,7 @@ def _run_export(args: argparse.Namespace) -> int:
     try:
         if not args.max_mb > 0:
             raise ConfigError(f"--max-mb must be > 0, got {args.max_mb}")
-        _check_out(args.out, ".npz")
+        check_output_file(args.out, ".npz")
         from biteband_sim.features.featurize import Featurizer
 
         featurizer = Featurizer.load(args.checkpoint, expected_dim=args.dim)
