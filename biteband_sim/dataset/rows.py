@@ -10,22 +10,10 @@ import numpy as np
 
 from biteband_sim.dataset.names import DEPTH_MM_PER_M, MAX_DEPTH_MM, N_ACTIONS
 from biteband_sim.dataset.units import LOGGING_PROPENSITY, WorkUnit
+from biteband_sim.perception.context import PerceivedContext
 
 DISCARDED = "discarded"
 _LOSS = {"success": 0.0, "failure": 1.0, DISCARDED: math.nan}
-
-
-class ContextLike(Protocol):
-    """What a row needs of ``biteband_sim.perception.context.PerceivedContext``."""
-
-    crop_rgb: np.ndarray
-    crop_depth_m: np.ndarray
-    box_px: tuple[int, int, int, int]
-    detected: bool
-    centre_m: np.ndarray
-    top_z_m: float
-    yaw_rad: float
-    background: str
 
 
 class RecordLike(Protocol):
@@ -61,7 +49,7 @@ def depth_to_mm(depth_m: np.ndarray) -> np.ndarray:
     return np.clip(mm, 0, MAX_DEPTH_MM).astype(np.uint16)
 
 
-def make_row(unit: WorkUnit, ctx: ContextLike, record: RecordLike, wall_time_s: float,
+def make_row(unit: WorkUnit, ctx: PerceivedContext, record: RecordLike, wall_time_s: float,
              config_hash: str, full: Sequence[RecordLike] | None = None) -> dict[str, Any]:
     """The row of ``columns.schema`` for one unit; ``full``: the six records, by action id,
     of an ``--all-actions`` unit (``full[unit.action_id]`` is ``record``)."""
