@@ -201,7 +201,7 @@ def _figures(result: dict[str, Any], out_dir: Path) -> list[Path]:
     ax.legend(fontsize=8)
     p2 = out_dir / "generalization_fig2.png"
     fig.tight_layout()
-    fig.savefig(p2, dpi=120)
+    _save_png(fig, p2)
     plt.close(fig)
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.6), sharey=True)
@@ -219,6 +219,12 @@ def _figures(result: dict[str, Any], out_dir: Path) -> list[Path]:
     fig.suptitle("More out-of-class data (cf. paper Fig. 3)")
     p3 = out_dir / "generalization_fig3.png"
     fig.tight_layout()
-    fig.savefig(p3, dpi=120)
+    _save_png(fig, p3)
     plt.close(fig)
     return [p2, p3]
+
+
+def _save_png(fig: Any, path: Path) -> None:
+    """Save a figure atomically (a half-written PNG is never left behind)."""
+    with atomic_write(path, "wb") as fh:
+        fig.savefig(fh, dpi=120, format="png")

@@ -110,37 +110,13 @@ def _finish(summary: dict[str, Any], args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _run_exp1(args: argparse.Namespace) -> int:
+def _run_online(args: argparse.Namespace, build: Any) -> int:
+    """Build the experiment's (config, run folder) with ``build()``, run it, print the result;
+    bad input and unwritable output end in one line and exit status 2."""
     try:
-        from biteband_sim.online.config import exp1_config
         from biteband_sim.online.experiment import run_experiment
 
-        config = exp1_config(cycles=args.cycles, learners=_csv(args.learners), seeds=args.seeds,
-                             seed=args.seed, checkpoint=args.checkpoint or defaults.EXP1_CHECKPOINT,
-                             best_sets=args.best_sets, params=_params(args))
-        summary = run_experiment(config, args.out, args.workers, args.force, args.record_dir,
-                                 not args.no_progress, _command())
-    except BitebandError as exc:
-        return _fail(exc)
-    except OSError as exc:
-        return _fail(OutputPathError(f"cannot write output: {exc}"))
-    return _finish(summary, args)
-
-
-def _run_exp2(args: argparse.Namespace) -> int:
-    try:
-        from biteband_sim.online.config import exp2_config
-        from biteband_sim.online.experiment import run_experiment
-
-        kw: dict[str, Any] = {}
-        if args.checkpoint:
-            kw["checkpoint"] = args.checkpoint
-        if args.logged:
-            kw["logged"] = args.logged
-        config = exp2_config(args.food, learners=_csv(args.learners), seeds=args.seeds,
-                             seed=args.seed, best_sets=args.best_sets, params=_params(args), **kw)
-        out = Path(str(args.out).format(food=args.food))
-        args.out = out
+        config, out = build()
         summary = run_experiment(config, out, args.workers, args.force, args.record_dir,
                                  not args.no_progress, _command())
     except BitebandError as exc:
@@ -150,9 +126,39 @@ def _run_exp2(args: argparse.Namespace) -> int:
     return _finish(summary, args)
 
 
+def _run_exp1(args: argparse.Namespace) -> int:
+    def build() -> tuple[Any, Path]:
+        from biteband_sim.online.config import exp1_config
+
+        config = exp1_config(cycles=args.cycles, learners=_csv(args.learners), seeds=args.seeds,
+                             seed=args.seed, checkpoint=args.checkpoint or defaults.EXP1_CHECKPOINT,
+                             best_sets=args.best_sets, params=_params(args))
+        return config, args.out
+
+    return _run_online(args, build)
+
+
+def _run_exp2(args: argparse.Namespace) -> int:
+    def build() -> tuple[Any, Path]:
+        from biteband_sim.online.config import exp2_config
+
+        kw: dict[str, Any] = {}
+        if args.checkpoint:
+            kw["checkpoint"] = args.checkpoint
+        if args.logged:
+            kw["logged"] = args.logged
+        config = exp2_config(args.food, learners=_csv(args.learners), seeds=args.seeds,
+                             seed=args.seed, best_sets=args.best_sets, params=_params(args), **kw)
+        args.out = Path(str(args.out).format(food=args.food))
+        return config, args.out
+
+    return _run_online(args, build)
+
+
 def _run_best_sets(args: argparse.Namespace) -> int:
     try:
-        from biteband_sim.evaluation.cli import check_output_file, write_text_atomic
+        from biteband_sim.atomic import check_output_file
+        from biteband_sim.evaluation.cli import write_text_atomic
         from biteband_sim.foods import get_food
 
         foods = _csv(args.foods)
