@@ -2,7 +2,8 @@
 
 ``APPLE_MATERIAL`` is the apple at mid ripeness: the attempt issue's values (puncture 2.2 N,
 cutting 0.8 N, grip 45 N/m, tear 300 N/m, 840 kg/m^3, friction 0.35 / 0.25, solref 4 ms), which
-the tine scaling in ``scaling.py`` is anchored on.
+the tine scaling in ``scaling.py`` is anchored on; the grip is that anchor times the calibration
+factor ``scaling.GRIP_CALIBRATION`` (18 N/m).
 """
 
 from __future__ import annotations

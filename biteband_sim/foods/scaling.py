@@ -53,7 +53,13 @@ APPLE_MAGNESS_TAYLOR_N = 78.6
 _APPLE_FIRMNESS_PA = APPLE_MAGNESS_TAYLOR_N / (math.pi * 0.25 * MAGNESS_TAYLOR_11MM_M**2)
 _APPLE_MU_STEEL = 0.25
 CUTTING_COEFF = 0.8 / (_APPLE_FIRMNESS_PA * TIP_AREA_M2)  # propagation vs. pressure x tip area
-GRIP_COEFF = 45.0 / (_APPLE_MU_STEEL * _APPLE_FIRMNESS_PA * SHANK_PERIMETER_M)  # normal/firmness
+# The grip anchor is the one constant set against the real trials (over all 12 calibrated foods,
+# not per food or strategy): the attempt issue's 45 N/m made ripe banana coins, whose grip-to-
+# weight ratio is the lowest of all, stay on vertical tines that the real robot lost them from
+# in 30 of 30 trials. 0.4 x 45 N/m: the flesh presses on the shank with ~1.3 % of its
+# firmness pressure instead of ~3.2 %.
+GRIP_CALIBRATION = 0.4
+GRIP_COEFF = GRIP_CALIBRATION * 45.0 / (_APPLE_MU_STEEL * _APPLE_FIRMNESS_PA * SHANK_PERIMETER_M)
 TEAR_COEFF = 300.0 / (_APPLE_FIRMNESS_PA * SHANK_WIDTH_M)  # bearing stress / firmness
 
 

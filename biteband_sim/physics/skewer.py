@@ -8,23 +8,21 @@ MuJoCo has no puncture, so tines and food interact in two regimes:
   an item whose skin needs more than the cap divided by the number of tines touching resists.
 * **Inside** (pierced): the tine's collision with the item is switched off (its bit is cleared
   from the item's conaffinity) and the tine acts on the item through the channel it cut, a line
-  fixed in the item frame (entry point ``e``, direction ``u``). Each physics step applies:
-  - lateral springs that hold the tine on its channel, evaluated at the tip and at the entry
-    end of the inserted segment (so they also resist tilting); when the lateral load per metre
-    of insertion exceeds ``tear_n_per_m`` the flesh tears and the channel follows the tine;
-  - an elasto-plastic axial spring (stick-slip friction): it holds until the load exceeds the
-    holding capacity ``grip_n_per_m * L + friction_steel * |F_lateral|`` (L: the inserted length
-    inside the item; the flesh's own grip plus Coulomb friction of the flesh pressed against the
-    tine by the lateral load), plus ``cutting_force_n`` while the tip moves deeper through
-    flesh, then the tine slides;
-  - viscous damping on the relative velocity, for numerical stability.
-  Equal and opposite forces go to the item and the fork through ``xfrc_applied``, so they reach
-  the F/T sensor. A tine leaves the item when its depth drops to zero or when, after tearing, its
-  inserted segment is no longer inside the item.
-
-Spring stiffnesses are numerical, not material, constants: the item is light (5-30 g) and the
-forces are explicit, so the total stiffness is bounded by a fraction of ``m / dt^2`` to stay
-stable; the *force caps* (puncture, cutting, grip, tear) carry the physics.
+  fixed in the item frame (entry point ``e``, direction ``u``). While any tine is inside, a weld
+  constraint ties the item to the fork (``physics/hold.py``); it yields where the load exceeds
+  what the flesh around the inserted lengths ``L`` can carry:
+  - along the tines: ``grip_n_per_m * L + friction_steel * |F_lateral|`` (the flesh's grip plus
+    Coulomb friction of the flesh pressed against the tines), plus ``cutting_force_n`` per tine
+    whose tip moves deeper through flesh: the tines slide (insertion drag, pull-out);
+  - across the tines: ``tear_n_per_m * L + skin_tear_force_n`` per tine: the flesh tears and the
+    channels follow the tines (a slot);
+  - tilting and spinning: the same bearing strength times the inserted lengths' and the tine
+    row's lever arms.
+  The weld's force acts on the fork, so it reaches the F/T sensor. A tine leaves the item when
+  it is pulled back behind its entry point or when its inserted segment no longer lies inside the
+  item (torn out sideways, or through and out of a thin item).
+* **Splitting** of brittle items: the tapered tips driven in wedge the item open across the
+  tine row's plane; past the item's fracture load it splits and what holds the tines drops.
 """
 
 from __future__ import annotations
@@ -35,9 +33,10 @@ import mujoco
 import numpy as np
 
 from biteband_sim.foods.base import FoodItem
-from biteband_sim.physics.skewer_kernel import RELEASED, inserted_tine_forces
+from biteband_sim.physics.hold import HoldCaps, WeldHold
+from biteband_sim.physics.skewer_kernel import RELEASED, channel_geometry
 from biteband_sim.scene import collision
-from biteband_sim.scene.compose import SceneNames
+from biteband_sim.scene.compose import SKEWER_WELD, SceneNames
 from biteband_sim.scene.fork import (
     TINE_LENGTH_M,
     TINE_THICKNESS_M,
@@ -46,12 +45,6 @@ from biteband_sim.scene.fork import (
     tine_tips_in_fork_m,
 )
 
-# Fraction of the explicit-integration stability bound m/dt^2 that all inserted tines together
-# may use, per spring direction. The forces lag the state by one step (they are computed from
-# the last step's kinematics), which lowers the explicit bound; 0.1 with a damping ratio of
-# 0.3 stayed stable for every strategy and seed we ran, 0.25 / 0.7 did not.
-STABLE_STIFFNESS_FRACTION = 0.1
-DAMPING_RATIO = 0.3
 # The fork is only checked for contacts with the item when the tool is this close to it.
 NEAR_DISTANCE_M = 0.08
 # Depth of the tip past the skin when it gives way [m] (the tip's taper length is 5 mm).
@@ -60,12 +53,30 @@ PUNCTURE_DEPTH_M = 0.0005
 GHOST_CLEAR_M = 0.001
 # A tip pierces only if the item's flesh lies this far ahead of it along the tine [m].
 PIERCE_LOOKAHEAD_M = 0.002
-# Consecutive physics steps (2 ms each) the axial push must exceed the puncture force.
-PUNCTURE_STEPS = 3
+# The skin fails when the push on a tip, averaged over the tissue's response time, exceeds its
+# puncture force: a first-order low-pass of the axial contact force with this time constant
+# [s]. Fruit tissue relaxes over ~10 ms under a probe (the short time constant of its
+# viscoelastic relaxation, Mohsenin 1986 ch. 6); the contacts here are rigid, so an impact spike
+# of a few milliseconds would otherwise pierce what a sustained push of the same size does not.
+# The force-threshold controller watches the F/T signal through a filter of the same time
+# constant (``runner.simulator.FT_FILTER_TIME_S``), so both compare like with like: which comes
+# first, the skin giving way under its share of the push or the arm stopping at the threshold,
+# is decided by how the push is shared among the tines.
+SKIN_RESPONSE_TIME_S = 0.030
+# Flesh indents under a tip before its skin fails: by about its failure strain (~0.3 for fruit
+# and vegetable tissue in compression, Mohsenin 1986 ch. 6) times the ~1.5 mm tip [m]. The
+# contacts here are rigid, so a tine that touches first would otherwise carry the whole push;
+# with compliant flesh every tine whose tip is within this depth of the surface is pressing
+# too, and the push is shared among them (``_shared_push``).
+INDENT_AT_PUNCTURE_M = 0.0005
 # A tine pulled back this far behind its entry point has left the item [m].
 EXIT_MARGIN_M = 0.0002
 # Tine tip as a wedge: half-thickness 0.75 mm tapering to 0.2 mm over its 5 mm length.
 WEDGE_TAN = (0.5 * TINE_THICKNESS_M - 0.5 * TINE_TIP_SIZE_M) / TINE_TIP_LENGTH_M
+# A slot torn sideways through the flesh stops gripping a tine once it is this wide: the shank
+# width [m]; what remains is the residual grip of loose flesh (the same share as after a split).
+SLOT_OPEN_M = 0.002
+SLOT_GRIP_FRACTION = 0.15
 # After a brittle split, what is left of grip, skin and tear strength: two loose halves only
 # rub on the tines (an estimate: Coulomb friction of the halves' own weight, ~15 %).
 SPLIT_HOLD_FRACTION = 0.15
@@ -144,27 +155,27 @@ class SkewerModel:
         self.ever_touched = np.zeros(n, dtype=bool)
         self.entry_food = np.zeros((n, 3))
         self.axis_food = np.zeros((n, 3))
-        self.anchor_depth_m = np.zeros(n)
         self.depth_m = np.zeros(n)
+        self.inside_m = np.zeros(n)  # inserted length inside the item, per tine
+        self._tip_in = np.zeros(n, dtype=np.int64)
         self.tear_events = 0
-        mass = float(model.body_subtreemass[self._food])
-        dt = float(model.opt.timestep)
-        self._k_total = STABLE_STIFFNESS_FRACTION * mass / dt**2
-        self._c_total = 2.0 * DAMPING_RATIO * np.sqrt(self._k_total * mass)
-        self._forces_active = False
+        food_dof = int(model.jnt_dofadr[model.body_jntadr[self._food]])
+        self._weld = WeldHold(model, model.equality(SKEWER_WELD).id, self._fork, self._food,
+                              food_dof)
+        self.hold_load_n = np.zeros(3)  # the flesh's last force on the item, fork frame
+        self.slot_m = 0.0  # how far the tines have torn sideways through the flesh [m]
         self._any_touching = False
         self._n_inserted = 0
         self._ghost = np.zeros(n, dtype=bool)  # released, collision not yet restored
-        self._over_steps = np.zeros(n, dtype=np.int64)  # steps above the puncture force
-        self._any_over = False
+        self._push_n = np.zeros(n)  # low-passed axial push on each touching tip [N]
+        self._push_gain = min(1.0, float(model.opt.timestep) / SKIN_RESPONSE_TIME_S)
+        self._any_push = False
         self._force_buf = np.empty(6)
-        self._wrench_buf = np.zeros(13)
         self._item = item
         self.split = False  # the item has split along the tine row (brittle fracture)
         self._hold_scale = 1.0
         self._split_force_n: float | None = None
         self._status = np.zeros(n, dtype=np.int64)
-        self._fork_root = int(model.body_rootid[self._fork])
         n_parts = len(self._planes.normals)
         max_faces = max(len(p) for p in self._planes.offsets)
         self._normals = np.zeros((n_parts, max_faces, 3))
@@ -207,10 +218,9 @@ class SkewerModel:
         return dx * dx + dy * dy + dz * dz > NEAR_DISTANCE_M**2
 
     def apply(self, data: mujoco.MjData) -> None:
-        """Update tine states from the last step's contacts and set this step's skewer forces."""
+        """Update tine states from the last step's contacts and let the hold yield where the
+        last step's load exceeded what the flesh carries."""
         if self.is_idle(data):
-            if self._forces_active:
-                self._clear_forces(data)
             if self._any_touching:
                 self.touching[:] = False
                 self._any_touching = False
@@ -220,35 +230,96 @@ class SkewerModel:
         if self._ghost.any():
             self._restore_clear_ghosts(data, far=False)
         self._detect_punctures(data)
-        if not self._n_inserted:
-            if self._forces_active:
-                self._clear_forces(data)
-            return
-        mat = self.material
-        out = self._wrench_buf
-        self.tear_events += inserted_tine_forces(
-            self.inserted, self.entry_food, self.axis_food, self.anchor_depth_m, self.depth_m,
-            self._status, self._tips_fork, data.xpos, data.xmat, data.xipos, data.cvel,
-            data.subtree_com, self._fork, self._food, self._fork_root,
-            self._normals, self._offsets, self._n_faces,
-            self._k_total, self._c_total, mat.cutting_force_n, mat.grip_n_per_m * self._hold_scale,
-            mat.tear_n_per_m * self._hold_scale, mat.friction_steel, MAX_DEPTH_M,
-            EXIT_MARGIN_M, mat.skin_tear_force_n * self._hold_scale, WEDGE_TAN, out)
-        if (self._split_force_n is not None and not self.split and self._n_inserted >= 2
-                and out[12] > self._split_force_n):
-            self._split()
-        if self._status.any():
-            for tine in np.flatnonzero(self._status == RELEASED):
-                self._release(int(tine))
-        xfrc = data.xfrc_applied
-        xfrc[self._food] = out[0:6]
-        xfrc[self._fork] = out[6:12]
-        self._forces_active = True
+        if self._n_inserted:
+            self._update_hold(data)
 
-    def _clear_forces(self, data: mujoco.MjData) -> None:
-        data.xfrc_applied[self._food] = 0.0
-        data.xfrc_applied[self._fork] = 0.0
-        self._forces_active = False
+    def _update_hold(self, data: mujoco.MjData) -> None:
+        R_fork = data.xmat[self._fork].reshape(3, 3)
+        R_food = data.xmat[self._food].reshape(3, 3)
+        released = channel_geometry(
+            self.inserted, self.entry_food, self.axis_food, self._tips_fork,
+            data.xpos[self._fork], R_fork, data.xpos[self._food], R_food,
+            self._normals, self._offsets, self._n_faces, MAX_DEPTH_M, EXIT_MARGIN_M,
+            self.depth_m, self.inside_m, self._tip_in, self._status)
+        if released:
+            for tine in np.flatnonzero(self._status == RELEASED):
+                self._release(data, int(tine))
+            if not self._n_inserted:
+                return
+        self._yield_hold(data)
+
+    def _yield_hold(self, data: mujoco.MjData) -> None:
+        """Compare the weld's load with what the flesh carries; past a cap the flesh gives way:
+        the weld's rest pose moves toward the item's actual pose by the share of the elastic
+        offset that the excess carries (the constraint force is proportional to its offset), so
+        the load falls back to the cap while the tines slide, tear or turn."""
+        force, torque = self._weld.wrench_on_item(data)
+        self.hold_load_n = force
+        caps = self._caps()
+        lateral = float(np.hypot(force[0], force[1]))
+        axial = float(force[2])
+        cap_axial = (caps.axial_in_n if axial > 0.0 else caps.axial_out_n) \
+            + caps.friction * min(lateral, caps.lateral_n)
+        keep = np.ones(3)
+        if lateral > caps.lateral_n:
+            keep[0:2] = caps.lateral_n / lateral  # tearing across the tines
+            self.tear_events += 1
+        if abs(axial) > cap_axial:
+            keep[2] = cap_axial / abs(axial)  # sliding along them
+        if keep.min() < 1.0:
+            move = self._weld.give_way(data, keep)
+            if keep[0] < 1.0:
+                self.slot_m += float(np.hypot(move[0], move[1]))
+                self._follow_tines(data)
+        if self._weld.turn_to(data, torque, caps.torque_n_m):
+            self._follow_tines(data)
+        self._check_split(axial, float(force[1]))
+
+    def _check_split(self, axial_n: float, across_row_n: float) -> None:
+        """Brittle items: the tapered tips driven in wedge the item open across the row plane."""
+        if self._split_force_n is None or self.split or self._n_inserted < 2:
+            return
+        driving = axial_n > 0.0 and bool(self._tip_in[self.inserted].any())
+        push = axial_n if driving else 0.0
+        opening = push / (2.0 * (WEDGE_TAN + self.material.friction_steel)) + abs(across_row_n)
+        if opening > self._split_force_n:
+            self._split()
+
+    def _caps(self) -> HoldCaps:
+        """What the flesh around the inserted lengths carries (see ``physics/hold.py``)."""
+        mat = self.material
+        ins = self.inserted
+        length = self.inside_m[ins]
+        bearing = (mat.tear_n_per_m * length + mat.skin_tear_force_n) * self._hold_scale
+        # A tine that has torn sideways through more than its own width lies in a slot that the
+        # flesh no longer closes on: its grip falls to the residual of loose flesh.
+        torn = min(1.0, self.slot_m / SLOT_OPEN_M)
+        grip = mat.grip_n_per_m * length * self._hold_scale * (1.0 - (1.0 - SLOT_GRIP_FRACTION) * torn)
+        # A punctured skin clamps the shank: Coulomb friction of its ring, whose force is
+        # bounded by the skin's tear strength.
+        grip = grip + mat.friction_steel * mat.skin_tear_force_n * self._hold_scale
+        row = self._tips_fork[ins, 0]
+        lever = np.abs(row - row.mean())  # distance from the row's centre, along the row (x)
+        bend = float((bearing * length).sum()) / 4.0  # bearing load along a pin turning in flesh
+        grip_total = float(grip.sum())
+        return HoldCaps(
+            lateral_n=float(bearing.sum()),
+            axial_in_n=grip_total + mat.cutting_force_n * float(self._tip_in[ins].sum()),
+            axial_out_n=grip_total,
+            friction=mat.friction_steel,
+            torque_n_m=(bend, bend + float((grip * lever).sum()), float((bearing * lever).sum())),
+        )
+
+    def _follow_tines(self, data: mujoco.MjData) -> None:
+        """After the flesh gave way sideways or turned, the channels run where the tines are."""
+        R_fork = data.xmat[self._fork].reshape(3, 3)
+        R_food = data.xmat[self._food].reshape(3, 3)
+        tips = data.xpos[self._fork] + self._tips_fork @ R_fork.T
+        axis_item = R_food.T @ R_fork[:, 2]
+        for tine in np.flatnonzero(self.inserted):
+            tip_item = R_food.T @ (tips[tine] - data.xpos[self._food])
+            self.axis_food[tine] = axis_item
+            self.entry_food[tine] = tip_item - self.depth_m[tine] * axis_item
 
     def _detect_punctures(self, data: mujoco.MjData) -> None:
         if self._any_touching:
@@ -263,9 +334,9 @@ class SkewerModel:
                                np.where(self._is_food_geom[g2], self._tine_index[g1], -1))
             hits = np.flatnonzero(tine_of >= 0)
         if hits.size == 0:
-            if self._any_over:
-                self._over_steps[:] = 0
-                self._any_over = False
+            if self._any_push:
+                self._push_n[:] = 0.0
+                self._any_push = False
             return
         R_fork = data.xmat[self._fork].reshape(3, 3)
         axis_world = R_fork[:, 2]
@@ -281,12 +352,14 @@ class SkewerModel:
             f_world = frames[k].reshape(3, 3).T @ self._force_buf[:3]
             axial[tine] += float(f_world @ axis_world)  # net, signed: contacts may oppose
         self.ever_touched |= self.touching
-        # The skin fails only under a push sustained over a few steps (the work of fracture
-        # over its failure displacement); a single-step contact spike does not pierce.
-        over = np.abs(axial) > self.material.puncture_force_n
-        self._over_steps = np.where(over, self._over_steps + 1, 0)
-        self._any_over = bool(over.any())
-        pierced = np.flatnonzero(self._over_steps >= PUNCTURE_STEPS)
+        shared = self._shared_push(data, axial)
+        # The skin fails under the push averaged over its response time (SKIN_RESPONSE_TIME_S);
+        # a tip that stops touching starts again from zero.
+        push = np.where(self.touching, self._push_n + self._push_gain * (shared - self._push_n),
+                        0.0)
+        self._push_n = push
+        self._any_push = bool(self.touching.any())
+        pierced = np.flatnonzero(push > self.material.puncture_force_n)
         if pierced.size:
             R_food = data.xmat[self._food].reshape(3, 3)
             food_pos = data.xpos[self._food]
@@ -297,22 +370,39 @@ class SkewerModel:
                 ahead = R_food.T @ (tips_world[tine] + PIERCE_LOOKAHEAD_M * axis_world - food_pos)
                 if not self._planes.contains(ahead):
                     continue
-                self._pierce(int(tine), R_food, food_pos, axis_world, tips_world[tine],
+                self._pierce(data, int(tine), R_food, food_pos, axis_world, tips_world[tine],
                              R_fork[:, 0])
 
-    def _pierce(self, tine: int, R_food: np.ndarray, food_pos: np.ndarray,
+    def _shared_push(self, data: mujoco.MjData, axial: np.ndarray) -> np.ndarray:
+        """Per-tine push with the touching tines' total shared among every tine pressing the
+        flesh: those touching and those whose tips lie within INDENT_AT_PUNCTURE_M of it."""
+        pressing = self.touching.copy()
+        R_fork = data.xmat[self._fork].reshape(3, 3)
+        R_food = data.xmat[self._food].reshape(3, 3)
+        w_item = R_food.T @ R_fork[:, 2]
+        tips = data.xpos[self._fork] + self._tips_fork @ R_fork.T
+        for tine in np.flatnonzero(~(self.touching | self.inserted)):
+            tip = R_food.T @ (tips[tine] - data.xpos[self._food])
+            if self._planes.clip(tip, tip + INDENT_AT_PUNCTURE_M * w_item)[2] > 0.0:
+                pressing[tine] = True
+        total = float(np.abs(axial[self.touching]).sum())
+        return np.where(self.touching, total / max(int(pressing.sum()), 1), 0.0)
+
+    def _pierce(self, data: mujoco.MjData, tine: int, R_food: np.ndarray, food_pos: np.ndarray,
                 axis_world: np.ndarray, tip_world: np.ndarray, row_world: np.ndarray) -> None:
         if self._n_inserted == 0 and not self.split:
             # The plane a row of tines can wedge open: fixed by the row's direction at entry.
             row_item = R_food.T @ row_world
             if np.hypot(row_item[0], row_item[1]) > 1e-6:
                 self._split_force_n = self._item.split_force_n(row_item)
+        if self._n_inserted == 0:
+            self._weld.engage(data)
+            self.slot_m = 0.0
         self.inserted[tine] = True
         self._n_inserted += 1
         # The skin gives way once the tip is through it: the channel starts just behind the tip.
         self.entry_food[tine] = R_food.T @ (tip_world - PUNCTURE_DEPTH_M * axis_world - food_pos)
         self.axis_food[tine] = R_food.T @ axis_world
-        self.anchor_depth_m[tine] = 0.0
         self.depth_m[tine] = 0.0
         self._set_collision(tine, enabled=False)
 
@@ -326,14 +416,17 @@ class SkewerModel:
         self.split = True
         self._hold_scale = SPLIT_HOLD_FRACTION
 
-    def _release(self, tine: int) -> None:
+    def _release(self, data: mujoco.MjData, tine: int) -> None:
         """The tine has left its channel. Its collision with the item comes back only once the
         tine no longer overlaps the item: re-enabling it inside the flesh would make MuJoCo
         push the item out of a deep penetration."""
         self.inserted[tine] = False
         self._n_inserted -= 1
         self.depth_m[tine] = 0.0
+        self.inside_m[tine] = 0.0
         self._ghost[tine] = True
+        if self._n_inserted == 0:
+            self._weld.release(data)
 
     def _restore_clear_ghosts(self, data: mujoco.MjData, far: bool) -> None:
         """Re-enable collision for released tines that are out of the item (all, when far)."""

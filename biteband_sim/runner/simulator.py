@@ -43,6 +43,12 @@ REACH_IK_DT_S = 0.05  # integration step of the offline reachability solves
 REACH_IK_ITERATIONS = 300
 # A set-point counts as reached when the tool is this close to it (servo compliance).
 TRACKING_TOLERANCE_M = 0.004
+# Time constant of the F/T signal's first-order low-pass filter that the force threshold
+# watches [s]: a 16 Hz cutoff, within the range of the Nano25's Net F/T filter settings
+# (ATI Net F/T manual: 2.9 Hz to 838 Hz). An impact spike of a few milliseconds does not stop
+# the arm; a push sustained for ~10 ms does, as it is what breaks the skin
+# (``physics.skewer.PUNCTURE_STEPS``).
+FT_FILTER_TIME_S = 0.030
 # Phases whose push is stopped at the strategy's force threshold at sensor rate.
 GUARDED_PHASES = frozenset({Phase.DESCEND, Phase.SKEWER})
 # Ticks in a row the IK may miss its tolerance before the attempt ends as a planning failure.
@@ -214,6 +220,7 @@ class Simulator:
         self.ik = ArmIK(self._ik_model, self._ik_tool, self.scene.home_qpos_rad, self.config.ik)
         self._food_body = m.body(names.food_body).id
         self._physics_steps = 0
+        self._ft_filtered: np.ndarray | None = None
         self._step_for(self.config.settle_s)
         self._q_cmd = self.data.qpos[self._qadr].copy()
 
@@ -231,12 +238,15 @@ class Simulator:
         run in one call into MuJoCo; the model cannot become active within one control tick.
 
         With ``guard_force_n`` the F/T sensor is watched at every step, as ADA's force-threshold
-        controller does at sensor rate: the moment the tared force reaches the threshold the
+        controller does at sensor rate, through the sensor's low-pass filter
+        (``FT_FILTER_TIME_S``): the moment the filtered, tared force reaches the threshold the
         servo targets are frozen at the joints' current angles (the arm stops pushing). Returns
-        the sample of largest force magnitude seen (None without a guard) and whether the guard
-        tripped.
+        the filtered sample of largest force magnitude seen (None without a guard) and whether
+        the guard tripped.
         """
         m, d = self.model, self.data
+        if guard_force_n is None:
+            self._ft_filtered = None
         if guard_force_n is None and self.skewer.is_idle(d):
             self.skewer.apply(d)  # clears any force left from the last active step
             mujoco.mj_step(m, d, n_steps)
@@ -244,11 +254,17 @@ class Simulator:
             return None, False
         apply = self.skewer.apply
         peak, peak_n2, tripped = None, -1.0, False
+        gain = min(1.0, float(m.opt.timestep) / FT_FILTER_TIME_S)
         for _ in range(n_steps):
             apply(d)
             mujoco.mj_step(m, d)
             if guard_force_n is not None:
-                wrench = self.ft.read(d)
+                raw = self.ft.read(d)
+                if self._ft_filtered is None:
+                    self._ft_filtered = raw.copy()
+                else:
+                    self._ft_filtered += gain * (raw - self._ft_filtered)
+                wrench = self._ft_filtered.copy()
                 f2 = float(wrench[0] ** 2 + wrench[1] ** 2 + wrench[2] ** 2)
                 if f2 > peak_n2:
                     peak, peak_n2 = wrench, f2

@@ -12,6 +12,7 @@ import mujoco
 import numpy as np
 
 from biteband_sim.foods.base import FoodItem
+from biteband_sim.physics.hold import WELD_SOLIMP, WELD_SOLREF
 from biteband_sim.scene import camera as camera_mod
 from biteband_sim.scene import collision
 from biteband_sim.scene.arm import build_arm
@@ -24,6 +25,11 @@ PHYSICS_TIMESTEP_S = 0.002  # 500 Hz
 FOOD_TORSIONAL_FRICTION_M = 0.005
 FOOD_ROLLING_FRICTION_M = 0.0001
 FOOD_BODY = "food"
+SKEWER_WELD = "skewer_weld"  # equality constraint: the flesh holding the tines
+# Friction coefficient of a tine tip on flesh it indents [-]: high enough that the tip does not
+# slide over the surface (an indenting tip is interlocked with its dimple); the flesh's friction
+# on the steel of an inserted shank is the food's ``friction_steel`` (physics/skewer.py).
+TIP_INDENT_FRICTION = 1.0
 FOOD_JOINT = "food_free"
 # Camera placement in the fork (sensor) frame: 6 cm off the handle on the fork's back side,
 # 2 cm behind the sensor face, aimed at the fork axis 25 cm ahead (near the tips and the food).
@@ -137,7 +143,7 @@ def _base() -> _Base:
         root = env.mjcf_root
         root.option.timestep = PHYSICS_TIMESTEP_S
         root.option.integrator = "implicitfast"
-        root.option.cone = "elliptic"
+        root.option.cone = "pyramidal"
         root.option.impratio = 10
         arm = build_arm()
         fork = build_fork()
@@ -188,14 +194,19 @@ def build_scene(item: FoodItem | None, background: BackgroundLayout | None = Non
         food_geoms = _add_food(spec, item, base.plate_surface_z_m, base.plate_centre_xy_m)
         names = replace(names, food_body=FOOD_BODY, food_joint=FOOD_JOINT,
                         food_geoms=tuple(food_geoms))
+        # The flesh's hold on inserted tines (physics/hold.py): off until a tine pierces.
+        spec.add_equality(name=SKEWER_WELD, type=mujoco.mjtEq.mjEQ_WELD,
+                          objtype=mujoco.mjtObj.mjOBJ_BODY, name1=names.fork_body,
+                          name2=FOOD_BODY, active=False, solref=list(WELD_SOLREF),
+                          solimp=list(WELD_SOLIMP))
     model = spec.compile()
     if item is not None:
-        # Tine-item contacts take the item's friction against steel (tines have priority over
-        # the plate, equal to the item's, and MuJoCo then takes the larger friction).
+        # Tine-item contacts (before a puncture) do not slide: a tip pressing the flesh sits in
+        # the dimple it indents, so it drags the surface along with its motion (tines and item
+        # have equal priority, and MuJoCo takes the larger friction of the two).
         for tine in names.tine_geoms:
             for geom in tine:
-                model.geom_friction[model.geom(geom).id] = (item.material.friction_steel,
-                                                            0.005, 0.0001)
+                model.geom_friction[model.geom(geom).id] = (TIP_INDENT_FRICTION, 0.005, 0.0001)
     return Scene(model, names, item, base.plate_surface_z_m, base.plate_centre_xy_m,
                  np.asarray(HOME_QPOS_RAD, dtype=float), background)
 

@@ -126,10 +126,13 @@ def test_every_material_field_is_physical(name):
 
 def test_the_apple_at_mid_ripeness_keeps_the_attempt_issue_values():
     from biteband_sim.foods.apple import APPLE_MATERIAL as m
+    from biteband_sim.foods.scaling import GRIP_CALIBRATION
 
     assert m.puncture_force_n == pytest.approx(2.2, abs=0.01)
     assert m.cutting_force_n == pytest.approx(0.8, abs=0.01)
-    assert m.grip_n_per_m == pytest.approx(45.0, abs=0.5)
+    # The grip is the one anchor recalibrated against the real trials (foods/scaling.py).
+    assert GRIP_CALIBRATION == 0.4
+    assert m.grip_n_per_m == pytest.approx(GRIP_CALIBRATION * 45.0, abs=0.5)
     assert m.tear_n_per_m == pytest.approx(300.0, abs=3.0)
     assert (m.density_kg_m3, m.friction_plate, m.friction_steel) == (840.0, 0.35, 0.25)
     assert m.solref == (0.004, 1.0) and m.solimp == (0.95, 0.99, 0.001, 0.5, 2.0)

@@ -1,7 +1,7 @@
 import numpy as np
 
 from biteband_sim.foods.base import box_part
-from biteband_sim.physics.skewer_kernel import RELEASED, inserted_tine_forces
+from biteband_sim.physics.skewer_kernel import ENTRY_SETTLE_M, KEEP, RELEASED, channel_geometry
 
 
 def _planes(part):
@@ -20,70 +20,79 @@ def _random_state(rng, n_bodies=3):
                    2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
                    2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]
     xpos = rng.normal(scale=0.01, size=(n_bodies, 3))
-    return xpos, xmat, xpos + rng.normal(scale=1e-3, size=(n_bodies, 3)), \
-        rng.normal(scale=0.05, size=(n_bodies, 6)), rng.normal(scale=0.01, size=(n_bodies, 3))
+    return xpos, xmat
 
 
-def _call(fn, args):
-    args = [a.copy() if isinstance(a, np.ndarray) else a for a in args]
-    tears = fn(*args)
-    return tears, args
+def _geometry(fn, inserted, entry, axis, tips_fork, xpos, xmat, planes):
+    n = len(inserted)
+    out = [np.zeros(n), np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64)]
+    released = fn(inserted, entry, axis, tips_fork, xpos[0], xmat[0].reshape(3, 3), xpos[1],
+                  xmat[1].reshape(3, 3), *planes, 0.05, 2e-4, *out)
+    return released, out
+
+
+def _one_tine(rng, depth_m, offset_item_m=(0.0, 0.0, 0.0)):
+    """A tine along the fork axis whose tip is at the item's centre + offset, ``depth_m`` past
+    its entry point."""
+    xpos, xmat = _random_state(rng)
+    R_fork = xmat[0].reshape(3, 3)
+    R_food = xmat[1].reshape(3, 3)
+    axis_item = R_food.T @ R_fork[:, 2]
+    tip_item = np.asarray(offset_item_m)
+    tip_fork = R_fork.T @ (xpos[1] + R_food @ tip_item - xpos[0])
+    entry = tip_item - depth_m * axis_item
+    return xpos, xmat, entry[None], axis_item[None], tip_fork[None]
 
 
 def test_the_compiled_kernel_computes_exactly_what_its_python_source_does():
     rng = np.random.default_rng(0)
-    normals, offsets, n_faces = _planes(box_part((0.06, 0.02, 0.015)))
+    planes = _planes(box_part((0.06, 0.02, 0.015)))
     for _ in range(50):
-        xpos, xmat, xipos, cvel, subtree = _random_state(rng)
+        xpos, xmat = _random_state(rng)
         n = 4
         inserted = rng.random(n) < 0.7
         entry = rng.normal(scale=0.005, size=(n, 3))
         axis = rng.normal(size=(n, 3))
         axis /= np.linalg.norm(axis, axis=1, keepdims=True)
         tips = rng.normal(scale=0.01, size=(n, 3))
-        args = [inserted, entry, axis, rng.normal(scale=0.002, size=n), np.zeros(n),
-                np.zeros(n, dtype=np.int64), tips, xpos, xmat, xipos, cvel, subtree, 0, 1, 2,
-                normals, offsets, n_faces, 300.0, 5.0, 0.8, 45.0, 300.0, 0.25, 0.05, 2e-4, 0.2, 0.11, np.zeros(13)]
-        t_jit, a_jit = _call(inserted_tine_forces, args)
-        t_py, a_py = _call(inserted_tine_forces.py_func, args)
-        assert t_jit == t_py
-        for x, y in zip(a_jit, a_py):
-            if isinstance(x, np.ndarray):
-                np.testing.assert_allclose(x, y, rtol=1e-12, atol=1e-15)
+        r_jit, o_jit = _geometry(channel_geometry, inserted, entry, axis, tips, xpos, xmat, planes)
+        r_py, o_py = _geometry(channel_geometry.py_func, inserted, entry, axis, tips, xpos, xmat,
+                               planes)
+        assert r_jit == r_py
+        for x, y in zip(o_jit, o_py):
+            np.testing.assert_allclose(x, y, rtol=1e-12, atol=1e-15)
 
 
-def test_forces_on_food_and_fork_are_equal_and_opposite():
+def test_a_tine_inside_the_item_has_its_whole_depth_inside_and_its_tip_in_flesh():
     rng = np.random.default_rng(1)
-    normals, offsets, n_faces = _planes(box_part((0.06, 0.02, 0.015)))
-    xpos, xmat, xipos, cvel, subtree = _random_state(rng)
-    out = np.zeros(13)
-    # One tine along the item's z axis, 5 mm deep, displaced 1 mm sideways from its channel.
-    R_fork = xmat[0].reshape(3, 3)
-    R_food = xmat[1].reshape(3, 3)
-    axis_item = R_food.T @ R_fork[:, 2]
-    tip_world = xpos[1]  # the item's centre
-    tip_fork = R_fork.T @ (tip_world - xpos[0])
-    entry = -0.005 * axis_item + np.array([0.001, 0.0, 0.0])
-    inserted_tine_forces(np.array([True]), entry[None].copy(), axis_item[None].copy(),
-                         np.zeros(1), np.zeros(1), np.zeros(1, dtype=np.int64), tip_fork[None],
-                         xpos, xmat, xipos, np.zeros_like(cvel), subtree, 0, 1, 2, normals,
-                         offsets, n_faces, 300.0, 0.0, 0.8, 45.0, 300.0, 0.25, 0.05, 2e-4, 0.0, 0.11, out)
-    np.testing.assert_allclose(out[:3], -out[6:9])
-    assert np.linalg.norm(out[:3]) > 0.1  # 1 mm off the channel: the flesh pushes back
+    planes = _planes(box_part((0.06, 0.02, 0.015)))
+    xpos, xmat, entry, axis, tips = _one_tine(rng, 0.004)
+    # A random orientation may put the entry outside the 15 mm box; keep the tip at the centre
+    # and a depth that the box's half-thickness covers in every direction.
+    released, (depth, inside, tip_in, status) = _geometry(
+        channel_geometry, np.array([True]), entry, axis, tips, xpos, xmat, planes)
+    assert released == 0 and status[0] == KEEP
+    assert abs(depth[0] - 0.004) < 1e-9
+    assert abs(inside[0] - 0.004) < 1e-9
+    assert tip_in[0] == 1
 
 
 def test_a_tine_pulled_out_of_its_channel_is_released():
     rng = np.random.default_rng(2)
-    normals, offsets, n_faces = _planes(box_part((0.06, 0.02, 0.015)))
-    xpos, xmat, xipos, cvel, subtree = _random_state(rng)
-    R_fork = xmat[0].reshape(3, 3)
-    R_food = xmat[1].reshape(3, 3)
-    axis_item = R_food.T @ R_fork[:, 2]
-    tip_fork = R_fork.T @ (xpos[1] - xpos[0])
-    entry = 0.002 * axis_item  # the tip is 2 mm behind the entry: out of the item
-    status = np.zeros(1, dtype=np.int64)
-    inserted_tine_forces(np.array([True]), entry[None].copy(), axis_item[None].copy(),
-                         np.zeros(1), np.zeros(1), status, tip_fork[None], xpos, xmat, xipos,
-                         cvel, subtree, 0, 1, 2, normals, offsets, n_faces, 300.0, 5.0, 0.8,
-                         45.0, 300.0, 0.25, 0.05, 2e-4, 0.0, 0.11, np.zeros(13))
-    assert status[0] == RELEASED
+    planes = _planes(box_part((0.06, 0.02, 0.015)))
+    xpos, xmat, entry, axis, tips = _one_tine(rng, -0.002)  # 2 mm behind its entry point
+    released, (_, _, _, status) = _geometry(channel_geometry, np.array([True]), entry, axis,
+                                            tips, xpos, xmat, planes)
+    assert released == 1 and status[0] == RELEASED
+
+
+def test_a_tine_whose_segment_lies_outside_the_item_is_released_once_past_the_entry_zone():
+    rng = np.random.default_rng(3)
+    planes = _planes(box_part((0.06, 0.02, 0.015)))
+    far = (0.0, 0.05, 0.0)  # the tip 5 cm beside the item: torn out sideways
+    for depth_m, expected in ((ENTRY_SETTLE_M * 0.5, KEEP), (ENTRY_SETTLE_M * 2.0, RELEASED)):
+        xpos, xmat, entry, axis, tips = _one_tine(rng, depth_m, far)
+        _, (_, inside, _, status) = _geometry(channel_geometry, np.array([True]), entry, axis,
+                                              tips, xpos, xmat, planes)
+        assert inside[0] == 0.0
+        assert status[0] == expected

@@ -15,7 +15,8 @@ GROUND_TRUTH = AttemptConfig(perception=PerceptionConfig(mode="ground_truth"))
 @pytest.mark.parametrize("food", ["carrot", "banana", "broccoli"])
 def test_every_background_builds_and_settles_with_the_item_resting_on_the_plate(food, background):
     sim = Simulator(food, 4, GROUND_TRUTH, background=background)
-    sim._step_for(1.0)
+    # A coin placed against the rim can slide down its slope for a second or so first.
+    sim._step_for(2.0)
     assert sim.warnings() == {}
     assert sim.observer.item_on_support(sim.data)
     assert not sim.observer.item_left_plate(sim.data)

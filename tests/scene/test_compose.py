@@ -83,10 +83,22 @@ def test_each_build_starts_from_a_clean_base_scene():
     assert bare.names.food_body == "" and second.names.food_body == "food"
 
 
-def test_tine_contacts_use_the_items_friction_against_steel():
+def test_tine_tips_do_not_slide_over_the_flesh_they_indent():
+    from biteband_sim.scene.compose import TIP_INDENT_FRICTION
+
     item = get_food("banana").sample(np.random.default_rng(0))
     scene = build_scene(item)
+    assert TIP_INDENT_FRICTION >= 1.0 > item.material.friction_plate
     for tine in scene.names.tine_geoms:
         for geom in tine:
             assert scene.model.geom_friction[scene.model.geom(geom).id][0] == pytest.approx(
-                item.material.friction_steel)
+                TIP_INDENT_FRICTION)
+
+
+def test_the_skewer_weld_is_in_the_model_and_off_until_a_tine_pierces():
+    from biteband_sim.scene.compose import SKEWER_WELD
+
+    scene = build_scene(get_food("apple").sample(np.random.default_rng(0)))
+    eq = scene.model.equality(SKEWER_WELD)
+    assert not scene.model.eq_active0[eq.id]
+    assert scene.model.eq_type[eq.id] == mujoco.mjtEq.mjEQ_WELD
