@@ -102,3 +102,30 @@ def test_the_skewer_weld_is_in_the_model_and_off_until_a_tine_pierces():
     eq = scene.model.equality(SKEWER_WELD)
     assert not scene.model.eq_active0[eq.id]
     assert scene.model.eq_type[eq.id] == mujoco.mjtEq.mjEQ_WELD
+
+
+@pytest.mark.parametrize("food,off_centre", [("pineapple", 0.0), ("carrot", 0.0),
+                                             ("pineapple", 0.25)])
+def test_an_item_pressed_against_the_plate_does_not_sink_into_it(food, off_centre):
+    # With elliptic friction cones a light item pressed with a few newtons tumbled and tunnelled
+    # centimetres into the plate; the scene uses pyramidal cones. (A thin stick pressed off its
+    # centre still sinks a few millimetres: docs/physics.md, known limits.)
+    from biteband_sim.perception.config import PerceptionConfig
+    from biteband_sim.runner.simulator import AttemptConfig, Simulator
+
+    sim = Simulator(food, 0, AttemptConfig(perception=PerceptionConfig(mode="ground_truth")))
+    m, d = sim.model, sim.data
+    fid = m.body(sim.scene.names.food_body).id
+    lever = np.array([off_centre * sim.item.extents_m[0], 0.0, 0.0])
+    peak_n = 4.0 if off_centre else 20.0
+    deepest = 0.0
+    for k in range(750):
+        force = np.array([0.0, 0.0, -0.5 * peak_n * (1.0 + np.sin(k * 0.05))])
+        arm = d.xmat[fid].reshape(3, 3) @ lever
+        d.xfrc_applied[fid] = np.concatenate([force, np.cross(arm, force)])
+        mujoco.mj_step(m, d)
+        for i in range(d.ncon):
+            if fid in (m.geom_bodyid[d.contact.geom[i][0]], m.geom_bodyid[d.contact.geom[i][1]]):
+                deepest = max(deepest, -float(d.contact.dist[i]))
+    assert deepest < 0.5e-3
+    assert sim.warnings() == {}

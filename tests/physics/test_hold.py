@@ -1,0 +1,109 @@
+"""The weld that holds inserted tines: its wrench, and how it gives way (a two-body model)."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from biteband_sim.physics.hold import WELD_SOLIMP, WELD_SOLREF, WeldHold
+
+_XML = """
+<mujoco>
+  <option timestep="0.002" integrator="implicitfast" cone="pyramidal"/>
+  <worldbody>
+    <body name="fork" pos="0 0 0.3" mocap="true"><geom type="box" size="0.005 0.005 0.02"
+      contype="0" conaffinity="0"/></body>
+    <body name="food" pos="0 0 0.25"><freejoint/>
+      <geom type="box" size="0.01 0.01 0.01" mass="0.01" contype="0" conaffinity="0"/></body>
+  </worldbody>
+  <equality>
+    <weld name="w" body1="fork" body2="food" active="false" solref="{solref}"
+      solimp="{solimp}"/>
+  </equality>
+</mujoco>
+"""
+
+
+@pytest.fixture()
+def rig():
+    xml = _XML.format(solref=" ".join(map(str, WELD_SOLREF)), solimp=" ".join(map(str, WELD_SOLIMP)))
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    fork, food = model.body("fork").id, model.body("food").id
+    weld = WeldHold(model, model.equality("w").id, fork, food,
+                    int(model.jnt_dofadr[model.body_jntadr[food]]))
+    return model, data, weld
+
+
+def _run(model, data, seconds):
+    for _ in range(int(seconds / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+
+
+def test_an_engaged_weld_carries_the_item_and_reports_its_weight(rig):
+    model, data, weld = rig
+    weld.engage(data)
+    assert weld.is_engaged(data)
+    np.testing.assert_allclose(weld.wrench_on_item(data)[0], 0.0)  # nothing measured yet
+    _run(model, data, 1.0)
+    force, torque = weld.wrench_on_item(data)
+    # The fork frame is the world frame here: the weld holds the item up against gravity.
+    np.testing.assert_allclose(force, [0.0, 0.0, 0.01 * 9.81], atol=2e-4)
+    np.testing.assert_allclose(torque, 0.0, atol=1e-6)
+    assert abs(data.xpos[model.body("food").id][2] - 0.25) < 5e-3  # hangs near its rest pose
+
+
+def test_a_released_weld_lets_the_item_fall(rig):
+    model, data, weld = rig
+    weld.engage(data)
+    _run(model, data, 0.2)
+    weld.release(data)
+    _run(model, data, 0.2)
+    assert data.xpos[model.body("food").id][2] < 0.25 - 0.1
+
+
+def test_giving_way_keeps_the_asked_share_of_the_offset(rig):
+    model, data, weld = rig
+    weld.engage(data)
+    _run(model, data, 0.5)  # the item sags below its rest position under its weight
+    eq = model.eq_data[weld.eq_id]
+    pos = data.xpos[model.body("food").id] - data.xpos[model.body("fork").id]
+    offset = pos - eq[3:6]
+    assert offset[2] < 0.0
+    move = weld.give_way(data, np.array([1.0, 1.0, 0.25]))
+    np.testing.assert_allclose(move, [0.0, 0.0, 0.75 * offset[2]], atol=1e-12)
+    np.testing.assert_allclose(pos - eq[3:6], [offset[0], offset[1], 0.25 * offset[2]],
+                               atol=1e-12)
+
+
+def test_a_weld_given_way_every_step_lets_an_overloaded_item_slide_off(rig):
+    model, data, weld = rig
+    weld.engage(data)
+    z0 = data.xpos[model.body("food").id][2]
+    for _ in range(250):  # 0.5 s, a cap of a tenth of the item's weight
+        mujoco.mj_step(model, data)
+        force, _ = weld.wrench_on_item(data)
+        cap = 0.1 * 0.01 * 9.81
+        if abs(force[2]) > cap:
+            weld.give_way(data, np.array([1.0, 1.0, cap / abs(force[2])]))
+    # The weld's residual damping limits the slide to a few centimetres per second (free fall
+    # would be 1.2 m): enough to leave 3 cm tines within a second or so of a hold.
+    slid = z0 - data.xpos[model.body("food").id][2]
+    assert slid > 0.01
+    assert -data.cvel[model.body("food").id][5] > 0.02  # still sliding at > 2 cm/s
+
+
+def test_turning_moves_the_rest_pose_only_about_the_overloaded_axis(rig):
+    model, data, weld = rig
+    weld.engage(data)
+    eq = model.eq_data[weld.eq_id]
+    before = eq[6:10].copy()
+    assert not weld.turn_to(data, np.array([0.01, 0.0, 0.0]), (1.0, 1.0, 1.0))
+    np.testing.assert_allclose(eq[6:10], before)
+    # Tilt the item 0.1 rad about x by hand; a torque above its cap turns the rest pose half-way.
+    mujoco.mju_axisAngle2Quat(data.qpos[3:7], np.array([1.0, 0.0, 0.0]), 0.1)
+    mujoco.mj_forward(model, data)
+    assert weld.turn_to(data, np.array([0.02, 0.0, 0.0]), (0.01, 1.0, 1.0))
+    angle = np.zeros(3)
+    mujoco.mju_quat2Vel(angle, eq[6:10], 1.0)
+    np.testing.assert_allclose(angle, [0.05, 0.0, 0.0], atol=1e-9)
