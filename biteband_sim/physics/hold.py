@@ -88,11 +88,16 @@ class WeldHold:
             self._fresh = False
             return np.zeros(3), np.zeros(3)
         n = data.nefc
-        mask = (data.efc_type[:n] == mujoco.mjtConstraint.mjCNSTR_EQUALITY) & \
-            (data.efc_id[:n] == self.eq_id)
-        if not mask.any():
-            return np.zeros(3), np.zeros(3)
-        vec = np.where(mask, data.efc_force[:n], 0.0)
+        vec = np.zeros(n)
+        if data.ne == 6 and n >= 6 and data.efc_id[0] == self.eq_id and \
+                data.efc_type[0] == mujoco.mjtConstraint.mjCNSTR_EQUALITY:
+            vec[:6] = data.efc_force[:6]  # equality rows come first: the weld is the only one
+        else:
+            mask = (data.efc_type[:n] == mujoco.mjtConstraint.mjCNSTR_EQUALITY) & \
+                (data.efc_id[:n] == self.eq_id)
+            if not mask.any():
+                return np.zeros(3), np.zeros(3)
+            vec[mask] = data.efc_force[:n][mask]
         mujoco.mj_mulJacTVec(self.model, data, self._res, vec)
         R_fork = data.xmat[self._fork].reshape(3, 3)
         R_food = data.xmat[self._food].reshape(3, 3)

@@ -286,28 +286,40 @@ class SkewerModel:
             self._split()
 
     def _caps(self) -> HoldCaps:
-        """What the flesh around the inserted lengths carries (see ``physics/hold.py``)."""
+        """What the flesh around the inserted lengths carries (see ``physics/hold.py``).
+
+        Plain arithmetic over the (at most four) inserted tines: this runs every physics step.
+        """
         mat = self.material
-        ins = self.inserted
-        length = self.inside_m[ins]
-        bearing = (mat.tear_n_per_m * length + mat.skin_tear_force_n) * self._hold_scale
+        scale = self._hold_scale
         # A tine that has torn sideways through more than its own width lies in a slot that the
         # flesh no longer closes on: its grip falls to the residual of loose flesh.
         torn = min(1.0, self.slot_m / SLOT_OPEN_M)
-        grip = mat.grip_n_per_m * length * self._hold_scale * (1.0 - (1.0 - SLOT_GRIP_FRACTION) * torn)
+        grip_per_m = mat.grip_n_per_m * scale * (1.0 - (1.0 - SLOT_GRIP_FRACTION) * torn)
         # A punctured skin clamps the shank: Coulomb friction of its ring, whose force is
         # bounded by the skin's tear strength.
-        grip = grip + mat.friction_steel * mat.skin_tear_force_n * self._hold_scale
-        row = self._tips_fork[ins, 0]
-        lever = np.abs(row - row.mean())  # distance from the row's centre, along the row (x)
-        bend = float((bearing * length).sum()) / 4.0  # bearing load along a pin turning in flesh
-        grip_total = float(grip.sum())
+        ring = mat.friction_steel * mat.skin_tear_force_n * scale
+        tines = [int(t) for t in np.flatnonzero(self.inserted)]
+        centre = sum(float(self._tips_fork[t, 0]) for t in tines) / len(tines)
+        lateral = grip_total = bend = tilt_y = spin = 0.0
+        tips_in = 0
+        for t in tines:
+            length = float(self.inside_m[t])
+            bearing = (mat.tear_n_per_m * length + mat.skin_tear_force_n) * scale
+            grip = grip_per_m * length + ring
+            lever = abs(float(self._tips_fork[t, 0]) - centre)  # along the row (x)
+            lateral += bearing
+            grip_total += grip
+            bend += bearing * length / 4.0  # bearing load along a pin turning in flesh
+            tilt_y += grip * lever
+            spin += bearing * lever
+            tips_in += int(self._tip_in[t])
         return HoldCaps(
-            lateral_n=float(bearing.sum()),
-            axial_in_n=grip_total + mat.cutting_force_n * float(self._tip_in[ins].sum()),
+            lateral_n=lateral,
+            axial_in_n=grip_total + mat.cutting_force_n * tips_in,
             axial_out_n=grip_total,
             friction=mat.friction_steel,
-            torque_n_m=(bend, bend + float((grip * lever).sum()), float((bearing * lever).sum())),
+            torque_n_m=(bend, bend + tilt_y, spin),
         )
 
     def _follow_tines(self, data: mujoco.MjData) -> None:
