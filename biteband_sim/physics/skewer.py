@@ -55,9 +55,10 @@ GHOST_CLEAR_M = 0.001
 PIERCE_LOOKAHEAD_M = 0.002
 # The skin fails when the push on a tip, averaged over the tissue's response time, exceeds its
 # puncture force: a first-order low-pass of the axial contact force with this time constant
-# [s]. Fruit tissue relaxes over ~10 ms under a probe (the short time constant of its
-# viscoelastic relaxation, Mohsenin 1986 ch. 6); the contacts here are rigid, so an impact spike
-# of a few milliseconds would otherwise pierce what a sustained push of the same size does not.
+# [s]. Fruit tissue under a probe relaxes over tens of milliseconds (the short time constants of
+# its viscoelastic relaxation, Mohsenin 1986 ch. 6); 30 ms is a modelling choice in that range.
+# The contacts here are rigid, so an impact spike of a few milliseconds would otherwise pierce
+# what a sustained push of the same size does not.
 # The force-threshold controller watches the F/T signal through a filter of the same time
 # constant (``runner.simulator.FT_FILTER_TIME_S``), so both compare like with like: which comes
 # first, the skin giving way under its share of the push or the arm stopping at the threshold,

@@ -44,10 +44,10 @@ REACH_IK_ITERATIONS = 300
 # A set-point counts as reached when the tool is this close to it (servo compliance).
 TRACKING_TOLERANCE_M = 0.004
 # Time constant of the F/T signal's first-order low-pass filter that the force threshold
-# watches [s]: a 16 Hz cutoff, within the range of the Nano25's Net F/T filter settings
-# (ATI Net F/T manual: 2.9 Hz to 838 Hz). An impact spike of a few milliseconds does not stop
-# the arm; a push sustained for ~10 ms does, as it is what breaks the skin
-# (``physics.skewer.PUNCTURE_STEPS``).
+# watches [s]: a 5 Hz cutoff, within the range of the Nano25's Net F/T filter settings (ATI Net
+# F/T manual: 2.9 Hz to 838 Hz), and the same time constant as the skin's response
+# (``physics.skewer.SKIN_RESPONSE_TIME_S``): an impact spike of a few milliseconds neither
+# stops the arm nor pierces the skin, a sustained push does either.
 FT_FILTER_TIME_S = 0.030
 # Phases whose push is stopped at the strategy's force threshold at sensor rate.
 GUARDED_PHASES = frozenset({Phase.DESCEND, Phase.SKEWER})
