@@ -1,15 +1,14 @@
 """How the flesh holds inserted tines: a weld between fork and item that yields at its caps.
 
 While at least one tine is inside the item, a weld equality constraint ties the item to the
-fork. MuJoCo solves it implicitly, together with the
-contacts, so the hold is as stiff as a contact, with no explicit spring whose stiffness is
-bounded by the item's small mass, and its force reaches the F/T sensor like any other force on
-the fork. After every step the weld's wrench on the item is read back from the constraint
-forces, in the fork frame, for the skewer model to compare with what the flesh can carry
-(``HoldCaps``): past a cap, the weld's rest pose moves (``give_way``) or turns (``turn_to``)
-toward the item's actual pose by the share of its elastic offset that the excess carries, so
-the load falls back to the cap: the tines slide along their axis, tear sideways through the
-flesh, or turn in it (a rigid-plastic joint).
+fork. MuJoCo solves it implicitly, together with the contacts, so the hold needs no explicit
+spring whose stiffness the item's small mass would bound, and its force reaches the F/T sensor
+like any other force on the fork. After every step the weld's wrench on the item is read back
+from the constraint forces, in the fork frame, for the skewer model to compare with what the
+flesh can carry (``HoldCaps``): past a cap, the weld's rest pose moves (``give_way``) or
+turns (``turn_to``) toward the item's actual pose by the share of its elastic offset that the
+excess carries, so the load falls back to the cap: the tines slide along their axis, tear
+sideways through the flesh, or turn in it (a rigid-plastic joint).
 """
 
 from __future__ import annotations
@@ -19,11 +18,14 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-# Softness of the weld: MuJoCo's default 20 ms time constant and a stiff impedance. The rest
-# pose follows the item only after each step, so while the tines slide at 3 cm/s the load
-# overshoots its cap by the weld's stiffness times one step's travel (~0.06 mm); a 20 ms weld
-# keeps that overshoot to a fraction of a newton (a 4 ms one gave 10 N for a 1 N cap), and an
-# item hanging from the tines still sits within a fraction of a millimetre of its rest pose.
+# Softness of the weld, as MuJoCo's direct (negative) solref: stiffness 2500 s^-2, that of its
+# default 20 ms time constant, and a light damping of 10 s^-1 instead of the ~100 s^-1 of a
+# critically damped 20 ms constraint, so that an item sliding off the tines is not held back
+# by viscous drag (it slides at a few cm/s). The rest pose follows the item only after each
+# step, so while the tines slide at 3 cm/s the load overshoots its cap by the weld's stiffness
+# times one step's travel (~0.06 mm): a fraction of a newton here, where a 4 ms weld gave 10 N
+# for a 1 N cap. An item hanging from the tines sits within a fraction of a millimetre of its
+# rest pose.
 WELD_SOLREF = (-2500.0, -10.0)
 WELD_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
 

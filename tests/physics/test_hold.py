@@ -25,7 +25,8 @@ _XML = """
 
 @pytest.fixture()
 def rig():
-    xml = _XML.format(solref=" ".join(map(str, WELD_SOLREF)), solimp=" ".join(map(str, WELD_SOLIMP)))
+    xml = _XML.format(solref=" ".join(map(str, WELD_SOLREF)),
+                      solimp=" ".join(map(str, WELD_SOLIMP)))
     model = mujoco.MjModel.from_xml_string(xml)
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
