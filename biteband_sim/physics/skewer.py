@@ -163,7 +163,6 @@ class SkewerModel:
         food_dof = int(model.jnt_dofadr[model.body_jntadr[self._food]])
         self._weld = WeldHold(model, model.equality(SKEWER_WELD).id, self._fork, self._food,
                               food_dof)
-        self.hold_load_n = np.zeros(3)  # the flesh's last force on the item, fork frame
         self.slot_m = 0.0  # how far the tines have torn sideways through the flesh [m]
         self._any_touching = False
         self._n_inserted = 0
@@ -255,7 +254,6 @@ class SkewerModel:
         offset that the excess carries (the constraint force is proportional to its offset), so
         the load falls back to the cap while the tines slide, tear or turn."""
         force, torque = self._weld.wrench_on_item(data)
-        self.hold_load_n = force
         caps = self._caps()
         lateral = float(np.hypot(force[0], force[1]))
         axial = float(force[2])
@@ -389,16 +387,19 @@ class SkewerModel:
     def _shared_push(self, data: mujoco.MjData, axial: np.ndarray) -> np.ndarray:
         """Per-tine push with the touching tines' total shared among every tine pressing the
         flesh: those touching and those whose tips lie within INDENT_AT_PUNCTURE_M of it."""
+        total = float(np.abs(axial[self.touching]).sum())
+        candidates = np.flatnonzero(~(self.touching | self.inserted))
+        if candidates.size == 0:
+            return np.where(self.touching, total / max(int(self.touching.sum()), 1), 0.0)
         pressing = self.touching.copy()
         R_fork = data.xmat[self._fork].reshape(3, 3)
         R_food = data.xmat[self._food].reshape(3, 3)
         w_item = R_food.T @ R_fork[:, 2]
         tips = data.xpos[self._fork] + self._tips_fork @ R_fork.T
-        for tine in np.flatnonzero(~(self.touching | self.inserted)):
+        for tine in candidates:
             tip = R_food.T @ (tips[tine] - data.xpos[self._food])
             if self._planes.clip(tip, tip + INDENT_AT_PUNCTURE_M * w_item)[2] > 0.0:
                 pressing[tine] = True
-        total = float(np.abs(axial[self.touching]).sum())
         return np.where(self.touching, total / max(int(pressing.sum()), 1), 0.0)
 
     def _pierce(self, data: mujoco.MjData, tine: int, R_food: np.ndarray, food_pos: np.ndarray,
