@@ -28,6 +28,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from biteband_sim.dataset.names import BACKGROUNDS
 from biteband_sim.online import defaults
 
 REPO = Path(__file__).resolve().parent.parent
@@ -52,7 +53,7 @@ def plan(data: str, runs: str, seeds: int, workers: int, preamble: str | None = 
     w = ("--workers", str(workers))
     steps = [
         Step("collect", ("biteband", "collect", "--foods", "all", "--attempts-per-action", "25",
-                         "--backgrounds", "isolated,wall,lettuce", "--seed", "0", *w,
+                         "--backgrounds", ",".join(BACKGROUNDS), "--seed", "0", *w,
                          "--out", data)),
         Step("best-sets", ("biteband", "best-sets", "--foods", ",".join(defaults.BEST_SET_FOODS),
                            "--trials", str(defaults.BEST_SET_TRIALS), *w,
