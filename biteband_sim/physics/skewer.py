@@ -74,10 +74,11 @@ INDENT_AT_PUNCTURE_M = 0.0005
 EXIT_MARGIN_M = 0.0002
 # Tine tip as a wedge: half-thickness 0.75 mm tapering to 0.2 mm over its 5 mm length.
 WEDGE_TAN = (0.5 * TINE_THICKNESS_M - 0.5 * TINE_TIP_SIZE_M) / TINE_TIP_LENGTH_M
-# A slot torn sideways through the flesh stops gripping a tine once it is this wide: the shank
-# width [m]; what remains is the residual grip of loose flesh (the same share as after a split).
+# A slot torn sideways through the flesh stops closing on a tine once it is this wide: the shank
+# width [m]. The flesh then presses only on the half of the shank's perimeter that leads the
+# tear (the side the tine pushes against); the trailing half faces the open slot.
 SLOT_OPEN_M = 0.002
-SLOT_GRIP_FRACTION = 0.15
+SLOT_GRIP_FRACTION = 0.5
 # After a brittle split, what is left of grip, skin and tear strength: two loose halves only
 # rub on the tines (an estimate: Coulomb friction of the halves' own weight, ~15 %).
 SPLIT_HOLD_FRACTION = 0.15
