@@ -201,6 +201,11 @@ class SkewerModel:
     def tines_touching(self) -> int:
         return int((self.touching | self.inserted).sum())
 
+    @property
+    def tines_touched(self) -> int:
+        """Distinct tines that have touched the item since ``reset_contacts`` (0..4)."""
+        return int((self.ever_touched | self.inserted).sum())
+
     def reset_contacts(self) -> None:
         """Forget touches (call at the start of an attempt; the puncture state persists)."""
         self.ever_touched[:] = self.inserted

@@ -92,7 +92,7 @@ class MachineState:
         lost_count: consecutive ticks not carried after liftoff.
         left_plate_count: consecutive ticks with ``obs.item_left_plate``.
         item_left_plate: the item was seen out of the plate area (debounced); sticky.
-        max_tines_touched: most tines touching the item at once so far.
+        max_tines_touched: distinct tines that have touched the item so far.
         max_tines_pierced: most tines inside the item at once so far.
         peak_force_n: largest finite tared force magnitude so far in [N].
         hold_force_sum_n: sum of the force magnitude over HOLD ticks with the item carried
@@ -177,7 +177,7 @@ class _Tick:
     time_s: float | None
     force_n: float | None  # magnitude
     tool_pos_m: np.ndarray | None  # (3,)
-    tines_touching: int | None
+    tines_touched: int | None
     tines_pierced: int | None
     fault: str | None  # every problem found, for sensor_fault
 
@@ -287,16 +287,16 @@ def _read(obs: Observation) -> _Tick:
     pos, why = _vec3(obs.tool_pos_m)
     if why:
         faults.append(f"tool_pos_m {why}")
-    touching, pierced = _tines(obs.tines_touching), _tines(obs.tines_pierced)
+    touching, pierced = _tines(obs.tines_touched), _tines(obs.tines_pierced)
     if touching is None:
-        faults.append(f"tines_touching {obs.tines_touching!r}, valid: 0..{N_TINES}")
+        faults.append(f"tines_touched {obs.tines_touched!r}, valid: 0..{N_TINES}")
     if pierced is None:
         faults.append(f"tines_pierced {obs.tines_pierced!r}, valid: 0..{N_TINES}")
     return _Tick(
         time_s=time_s,
         force_n=None if force is None else float(np.sqrt(force @ force)),
         tool_pos_m=pos,
-        tines_touching=touching,
+        tines_touched=touching,
         tines_pierced=pierced,
         fault="; ".join(faults) or None,
     )
@@ -311,8 +311,8 @@ def _track(
         changes["last_tool_pos_m"] = tuple(tick.tool_pos_m.tolist())
     if tick.force_n is not None and tick.force_n > state.peak_force_n:
         changes["peak_force_n"] = tick.force_n
-    if tick.tines_touching is not None and tick.tines_touching > state.max_tines_touched:
-        changes["max_tines_touched"] = tick.tines_touching
+    if tick.tines_touched is not None and tick.tines_touched > state.max_tines_touched:
+        changes["max_tines_touched"] = tick.tines_touched
     if tick.tines_pierced is not None and tick.tines_pierced > state.max_tines_pierced:
         changes["max_tines_pierced"] = tick.tines_pierced
     left = state.left_plate_count + 1 if obs.item_left_plate else 0

@@ -7,7 +7,9 @@
   attempt does not count.
 
 The state machine ends every attempt with one reason; the outcome follows from the reason and
-the most tines that touched the item at once (``tines_touched``):
+how many of the fork's tines touched the item at some point of the attempt
+(``tines_touched``; a person watching the paper's trials counts every tine that hit the item,
+not only those touching it together, so an item that rolls from tine to tine counts them all):
 
 ==========================  ====================================================================
 reason                      meaning (outcome)
@@ -91,8 +93,8 @@ def reason_kind(reason: str) -> str:
 
 
 def classify_outcome(reason: str, tines_touched: int) -> Outcome:
-    """Outcome of an attempt that ended for ``reason`` with at most ``tines_touched`` tines
-    touching the item at once (0..4).
+    """Outcome of an attempt that ended for ``reason`` after ``tines_touched`` distinct tines
+    touched the item (0..4).
 
     Raises:
         InvalidChoice: an unknown reason, or a tine count outside 0..4.

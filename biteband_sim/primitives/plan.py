@@ -11,10 +11,13 @@ tines.
   0, so its tool z is (0, 0, -1).
 - **Approach direction**: world -z for VS and TV; the tool z axis for TA (it moves along its
   tines).
-- **Aim**: the *skewer line* goes through the item's centre along the approach direction. Every
-  pose of the plan lies on it, at a height over the item's top: above pose, approach start and
-  lift pose. So for TA the poses are offset sideways, up the tilted line, and the lift pulls
-  the tines back out along the line they went in; for VS and TV the line is vertical.
+- **Aim**: every pose of the plan lies on the *skewer line*, at a height over the item's top:
+  above pose, approach start and lift pose; the lift pulls the tines back along the line they
+  went in. For VS and TV the line is vertical through the item's centre. For TA it is the line
+  of the lab's data-collection code: it crosses the height of the item's top (where the depth
+  camera sees the food) ``TA_AIM_SHORT_M`` short of the centre, on the side the tines come
+  from. So on a wide, flat item the tines enter the top near its edge and run under it; on a
+  cube, a grape or a narrow strip seen across its width they strike the near side and push.
 """
 
 from __future__ import annotations
@@ -27,6 +30,15 @@ from biteband_sim.actions import Action
 from biteband_sim.errors import ConfigError
 from biteband_sim.primitives.config import PrimitiveConfig
 from biteband_sim.primitives.types import SkewerPlan
+
+# The tilted-angled aim of the Personal Robotics Lab's feeding code as it was when the SPANet
+# trials were collected (ada_feeding, src/action/MoveAboveFood.cpp and Skewer.cpp): the fork
+# tip starts (-sin(pi/4), +cos(pi/4)) * 0.5 * h from the perceived food point and moves along
+# (0.1, -0.18), so it reaches the point's height 0.354 h - 0.197 h = 0.157 h short of it,
+# with h = heightAboveFood = 0.08 m (gen2_feeding_demo.yaml). The perceived point is the
+# depth camera's point on the item's top. Our TA keeps moving along its own tines
+# (``Action.moves_along_tines``, 23 deg from vertical against the code's 29 deg).
+TA_AIM_SHORT_M = (0.5 * math.sin(math.pi / 4) - 0.5 * math.cos(math.pi / 4) * 0.1 / 0.18) * 0.08
 
 
 def plan_skewer(
@@ -76,15 +88,21 @@ def plan_skewer(
     row_yaw = major_axis_yaw_rad + math.radians(action.roll_deg)
     row_yaw = (row_yaw + 0.5 * math.pi) % math.pi - 0.5 * math.pi
     R_world_tool = tool_rotation(row_yaw, action.tilt_rad)
+    aim = center
     if action.moves_along_tines:
         approach_dir = R_world_tool[:, 2].copy()
+        across = approach_dir.copy()
+        across[2] = 0.0
+        across /= np.linalg.norm(across)  # tilt > 0: the tines lean this way
+        aim = center - TA_AIM_SHORT_M * across
+        aim[2] = item_top_z_m
     else:
         approach_dir = np.array([0.0, 0.0, -1.0])
 
     def on_line(height_over_top_m: float) -> np.ndarray:
         # Point of the skewer line at a world height; approach_dir[2] < 0 since tilt < pi/2.
-        s = (item_top_z_m + height_over_top_m - center[2]) / approach_dir[2]
-        return center + s * approach_dir
+        s = (item_top_z_m + height_over_top_m - aim[2]) / approach_dir[2]
+        return aim + s * approach_dir
 
     return SkewerPlan(
         R_world_tool=_frozen(R_world_tool),

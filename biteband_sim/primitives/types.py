@@ -47,7 +47,8 @@ class Observation:
         target_reached: the last commanded Cartesian target has been reached.
         planning_error: None, or why the last target cannot be tracked (unreachable, IK
             did not converge).
-        tines_touching: tines currently in contact with the item (0..4).
+        tines_touched: distinct tines that have touched the item since the attempt began (0..4):
+            the count the discard rule reads (a person watching counts every tine that hit).
         tines_pierced: tines currently inside the item (0..4).
         item_on_support: the item touches the plate, mat or table.
         item_on_fork: the item touches, or is pierced by, at least one tine.
@@ -60,7 +61,7 @@ class Observation:
     tool_pos_m: np.ndarray  # (3,)
     target_reached: bool
     planning_error: str | None
-    tines_touching: int
+    tines_touched: int
     tines_pierced: int
     item_on_support: bool
     item_on_fork: bool
@@ -118,7 +119,7 @@ class AttemptResult:
 
     outcome: Outcome
     reason: str
-    tines_touched: int  # most tines touching the item at once during the attempt
+    tines_touched: int  # distinct tines that touched the item during the attempt
     tines_pierced: int  # most tines inside the item at once during the attempt
     peak_force_n: float  # largest tared force magnitude seen in [N]
     liftoff_time_s: float | None  # when the item left the plate on the fork, if it did

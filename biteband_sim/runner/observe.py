@@ -60,7 +60,7 @@ class SceneObserver:
             tool_pos_m=self.tool_pos_m(data),
             target_reached=target_reached,
             planning_error=planning_error,
-            tines_touching=touching,
+            tines_touched=self._skewer.tines_touched,
             tines_pierced=pierced,
             item_on_support=self.item_on_support(data),
             item_on_fork=(touching + pierced) > 0,

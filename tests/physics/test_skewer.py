@@ -9,6 +9,7 @@ from biteband_sim.actions import parse_action
 from biteband_sim.foods.apple import APPLE_MATERIAL, Apple
 from biteband_sim.foods.base import FoodItem
 from biteband_sim.perception.config import PerceptionConfig
+from biteband_sim.primitives.types import Outcome
 from biteband_sim.runner.simulator import AttemptConfig, Simulator
 
 # These tests are about the skewer physics: the strategies aim from the item's true pose (plus
@@ -98,23 +99,30 @@ def test_a_stick_too_hard_for_four_tines_at_the_force_cap_yields_to_two():
     assert 1 <= across.tines_pierced <= 2
 
 
-def test_a_ball_rolls_away_from_an_angled_push_but_not_from_a_vertical_one():
+def test_a_ball_rolls_away_from_an_angled_push_but_is_pierced_by_a_vertical_one():
     import trimesh
 
     from biteband_sim.foods.base import ConvexPart
 
+    # A grape-sized ball whose skin gives at 2 N per tine, far below either strategy's cap.
     ball = trimesh.creation.icosphere(subdivisions=2, radius=0.009)
-    hard_ball = replace(APPLE_MATERIAL, puncture_force_n=40.0, cutting_force_n=10.0,
-                        rolling_friction_m=5e-5, friction_plate=0.3)
-    food = _Shape(ConvexPart(np.asarray(ball.vertices), np.asarray(ball.faces)), hard_ball)
-    moved = {}
+    soft_ball = replace(APPLE_MATERIAL, puncture_force_n=2.0, rolling_friction_m=5e-5,
+                        friction_plate=0.3)
+    food = _Shape(ConvexPart(np.asarray(ball.vertices), np.asarray(ball.faces)), soft_ball)
+    moved, records = {}, {}
     for action in ("TA-0", "VS-0"):
         sim = Simulator(food, 0, AttemptConfig(ft_noise=False, perception=GROUND_TRUTH,
                                                   aim_noise_m=1e-4))
         body = sim.model.body(sim.scene.names.food_body).id
         start = sim.data.xpos[body].copy()
-        record = sim.attempt(parse_action(action))
+        records[action] = sim.attempt(parse_action(action))
         moved[action] = float(np.linalg.norm(sim.data.xpos[body][:2] - start[:2]))
-        assert record.tines_pierced == 0
-    assert moved["TA-0"] > 0.01  # rolled more than a centimetre away
-    assert moved["TA-0"] > 3 * moved["VS-0"]
+    # The TA line reaches the ball near its equator, 9 mm over the plate: the contact normal is
+    # nearly horizontal, so the tip cannot press the skin hard enough before the ball rolls.
+    # Its tips travel 9 mm * tan(0.4) = 3.8 mm sideways before they reach the plate, and the
+    # ball goes ahead of them.
+    assert records["TA-0"].tines_pierced == 0
+    assert moved["TA-0"] > 0.003
+    # Pressed from above, the ball is held against the plate and pierced.
+    assert records["VS-0"].tines_pierced >= 2
+    assert records["VS-0"].outcome == Outcome.SUCCESS.value

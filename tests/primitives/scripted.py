@@ -65,7 +65,7 @@ def make_obs(
         tool_pos_m=pos,
         target_reached=reached,
         planning_error=planning_error,
-        tines_touching=touching,
+        tines_touched=touching,
         tines_pierced=pierced,
         item_on_support=on_support,
         item_on_fork=on_fork,

@@ -10,6 +10,7 @@ import pytest
 from biteband_sim.actions import ACTIONS, Action, Pitch
 from biteband_sim.errors import ConfigError
 from biteband_sim.primitives import PrimitiveConfig, SkewerPlan, plan_skewer, tool_rotation
+from biteband_sim.primitives.plan import TA_AIM_SHORT_M
 
 from .scripted import ITEM_CENTER_M, ITEM_TOP_Z_M, ITEM_YAW_RAD, make_plan
 
@@ -89,13 +90,37 @@ def test_vs_and_tv_move_straight_down_and_ta_moves_along_its_tines(action: Actio
     assert np.linalg.norm(plan.approach_dir) == pytest.approx(1.0)
 
 
+def aim_point(action: Action, plan: SkewerPlan) -> np.ndarray:
+    """The point the skewer line must pass through: the centre for VS and TV; for TA the
+    point at the top's height TA_AIM_SHORT_M short of the centre, on the side it comes from."""
+    if action.pitch is not Pitch.TA:
+        return ITEM_CENTER_M
+    across = plan.approach_dir[:2] / np.linalg.norm(plan.approach_dir[:2])
+    return np.array([*(ITEM_CENTER_M[:2] - TA_AIM_SHORT_M * across), ITEM_TOP_Z_M])
+
+
 @each_action
-def test_the_skewer_line_passes_through_the_item_centre(action: Action) -> None:
+def test_the_skewer_line_passes_through_the_aim_point(action: Action) -> None:
     plan = make_plan(action)
     for pose in (plan.above_pos_m, plan.approach_start_pos_m, plan.lift_pos_m):
-        to_center = ITEM_CENTER_M - pose
-        np.testing.assert_allclose(np.cross(to_center, plan.approach_dir), 0.0, atol=1e-12)
-        assert to_center @ plan.approach_dir > 0.0  # the centre lies ahead
+        to_aim = aim_point(action, plan) - pose
+        np.testing.assert_allclose(np.cross(to_aim, plan.approach_dir), 0.0, atol=1e-12)
+        assert to_aim @ plan.approach_dir > 0.0  # the aim lies ahead
+
+
+def test_the_ta_aim_is_the_lab_code_s_12_6_mm_short_of_the_centre() -> None:
+    # 0.5 h (sin 45 - cos 45 * 0.1 / 0.18) with h = 0.08 m.
+    assert TA_AIM_SHORT_M == pytest.approx(0.01257, abs=1e-5)
+
+
+@pytest.mark.parametrize("name", ["TA-0", "TA-90"])
+def test_a_tilted_angled_line_crosses_the_top_short_of_the_centre(name: str) -> None:
+    plan = make_plan(BY_NAME[name])
+    s = (ITEM_TOP_Z_M - plan.approach_start_pos_m[2]) / plan.approach_dir[2]
+    at_top = plan.approach_start_pos_m + s * plan.approach_dir
+    to_center = ITEM_CENTER_M[:2] - at_top[:2]
+    assert np.linalg.norm(to_center) == pytest.approx(TA_AIM_SHORT_M, abs=1e-12)
+    assert to_center @ plan.approach_dir[:2] > 0.0  # still ahead: the line comes from that side
 
 
 @each_action
@@ -110,9 +135,9 @@ def test_the_poses_sit_at_their_heights_over_the_item_top(action: Action) -> Non
 def test_a_tilted_angled_approach_starts_offset_sideways_up_its_line() -> None:
     action = BY_NAME["TA-0"]
     plan = make_plan(action)
-    height_m = plan.approach_start_pos_m[2] - ITEM_CENTER_M[2]
+    height_m = plan.approach_start_pos_m[2] - ITEM_TOP_Z_M
     offset_m = np.linalg.norm(plan.approach_start_pos_m[:2] - ITEM_CENTER_M[:2])
-    assert offset_m == pytest.approx(height_m * math.tan(action.tilt_rad))
+    assert offset_m == pytest.approx(TA_AIM_SHORT_M + height_m * math.tan(action.tilt_rad))
 
 
 @pytest.mark.parametrize("name", ["VS-0", "TV-90"])
@@ -146,9 +171,9 @@ def test_the_deepest_point_lies_below_bottom_m_under_the_item_bottom(action: Act
     assert bottom_z == pytest.approx(0.02)  # the 1.5 cm slice of the scripted scene
     deep_m = deepest_point(plan)
     assert deep_m[2] == pytest.approx(bottom_z - CONFIG.below_bottom_m, abs=1e-12)
-    # ... on the skewer line through the centre.
-    np.testing.assert_allclose(np.cross(deep_m - ITEM_CENTER_M, plan.approach_dir), 0.0,
-                               atol=1e-12)
+    # ... on the skewer line through the aim point.
+    np.testing.assert_allclose(np.cross(deep_m - aim_point(action, plan), plan.approach_dir),
+                               0.0, atol=1e-12)
 
 
 @pytest.mark.parametrize("name", ["VS-0", "VS-90", "TV-0", "TV-90"])
