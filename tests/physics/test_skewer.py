@@ -126,3 +126,21 @@ def test_a_ball_rolls_away_from_an_angled_push_but_is_pierced_by_a_vertical_one(
     # Pressed from above, the ball is held against the plate and pierced.
     assert records["VS-0"].tines_pierced >= 2
     assert records["VS-0"].outcome == Outcome.SUCCESS.value
+
+
+def test_ta_pushes_a_slice_met_across_its_width_and_carries_one_entered_along_its_length():
+    import math
+
+    from biteband_sim.foods.base import box_part
+
+    # A 6 x 1.8 x 1.5 cm apple slab. TA's line crosses the top 12.6 mm short of the centre:
+    # approached across its 9 mm half-width (TA-0, yaw 0) the tips meet its near side and push
+    # it; approached along its 30 mm half-length (TA-90, yaw 90 deg: the same fork motion in
+    # the world) they enter its top and run through it.
+    slab = box_part((0.06, 0.018, 0.015))
+    _, across = _steady(_Shape(slab, APPLE_MATERIAL, 0.0), "TA-0")
+    _, along = _steady(_Shape(slab, APPLE_MATERIAL, 0.5 * math.pi), "TA-90")
+    assert across.tines_touched >= 2 and across.tines_pierced == 0
+    assert across.outcome == Outcome.FAILURE.value and across.reason == "not_pierced"
+    assert along.tines_pierced >= 2
+    assert along.outcome == Outcome.SUCCESS.value
