@@ -52,6 +52,9 @@ class Action:
             raise ConfigError(f"tilt_rad must be in [0, 1.2), got {self.tilt_rad}")
         if not self.skewer_force_n > 0.0:
             raise ConfigError(f"skewer_force_n must be > 0, got {self.skewer_force_n}")
+        if self.pitch is Pitch.TA and not self.tilt_rad > 0.0:
+            raise ConfigError(f"a TA action moves along tilted tines: tilt_rad must be in (0, 1.2), "
+                              f"got {self.tilt_rad}")
 
     @property
     def name(self) -> str:

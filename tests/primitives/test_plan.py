@@ -280,3 +280,9 @@ def test_a_strategy_force_at_the_safety_limit_is_refused() -> None:
     config = PrimitiveConfig(safety_force_n=20.0)
     with pytest.raises(ConfigError, match="VS-0 skewer_force_n must be in"):
         plan_skewer(BY_NAME["VS-0"], ITEM_CENTER_M, ITEM_TOP_Z_M, 0.0, config)
+
+
+def test_a_ta_action_without_tilt_is_refused() -> None:
+    # TA moves toward the side its tines lean to: without a tilt there is no such side.
+    with pytest.raises(ConfigError, match="TA action moves along tilted tines"):
+        Action(action_id=4, pitch=Pitch.TA, roll_deg=0, tilt_rad=0.0, skewer_force_n=10.0)
