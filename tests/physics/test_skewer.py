@@ -144,3 +144,21 @@ def test_ta_pushes_a_slice_met_across_its_width_and_carries_one_entered_along_it
     assert across.outcome == Outcome.FAILURE.value and across.reason == "not_pierced"
     assert along.tines_pierced >= 2
     assert along.outcome == Outcome.SUCCESS.value
+
+
+def test_an_item_whose_grip_is_below_its_weight_slides_off_vertical_tines_but_stays_on_tilted_ones():
+    from biteband_sim.foods.base import box_part
+
+    # A 6 x 4 x 1.5 cm, 30 g slab, four tines through its top either way. On vertical tines
+    # (VS-0) the whole weight pulls along them; on TA's tines, 0.4 rad from vertical, 92 % of
+    # it does, over a 1/cos(0.4) longer channel, and the 39 % across them adds Coulomb
+    # friction. So a grip of 5.25 N/m per tine (measured thresholds: TA 4.5-5.0, VS 5.5-6.0)
+    # lets it slide off the vertical tines and keeps it on the tilted ones.
+    slab = box_part((0.06, 0.04, 0.015))
+    material = replace(APPLE_MATERIAL, grip_n_per_m=5.25)
+    _, vertical = _steady(_Shape(slab, material), "VS-0")
+    _, tilted = _steady(_Shape(slab, material), "TA-0")
+    assert vertical.tines_pierced >= 3 and tilted.tines_pierced >= 3
+    assert vertical.outcome == Outcome.FAILURE.value
+    assert vertical.reason in {"slipped_off_during_lift", "fell_during_hold"}
+    assert tilted.outcome == Outcome.SUCCESS.value
