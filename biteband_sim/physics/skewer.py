@@ -17,7 +17,10 @@ MuJoCo has no puncture, so tines and food interact in two regimes:
   - across the tines: ``tear_n_per_m * L + skin_tear_force_n`` per tine: the flesh tears and the
     channels follow the tines (a slot);
   - tilting and spinning: the same bearing strength times the inserted lengths' and the tine
-    row's lever arms.
+    row's lever arms; moments are taken about the middle of the channels, so an item pierced
+    off its centre of mass pries at the tines with its weight's lever, and the bearing couple
+    that carries a moment about the tine row presses the flesh on the tines and adds Coulomb
+    friction along them (an off-centre item jams like a drawer loaded off its axis).
   The weld's force acts on the fork, so it reaches the F/T sensor. A tine leaves the item when
   it is pulled back behind its entry point or when its inserted segment no longer lies inside the
   item (torn out sideways, or through and out of a thin item).
@@ -82,6 +85,10 @@ SLOT_GRIP_FRACTION = 0.5
 # After a brittle split, what is left of grip, skin and tear strength: two loose halves only
 # rub on the tines (an estimate: Coulomb friction of the halves' own weight, ~15 %).
 SPLIT_HOLD_FRACTION = 0.15
+# A moment M about an axis across a pin of length L embedded in an elastic foundation is carried
+# by bearing pressure that grows linearly from the pin's middle, p(s) = 12 M s / L^3; the
+# pressure's absolute integral, the normal force that friction acts on, is 3 M / L.
+BEARING_COUPLE_FACTOR = 3.0
 # A tine deeper than its own length plus this has left the channel model's validity [m].
 MAX_DEPTH_M = TINE_LENGTH_M + 0.02
 
@@ -259,12 +266,18 @@ class SkewerModel:
         the weld's rest pose moves toward the item's actual pose by the share of the elastic
         offset that the excess carries (the constraint force is proportional to its offset), so
         the load falls back to the cap while the tines slide, tear or turn."""
-        force, torque = self._weld.wrench_on_item(data)
+        force, torque_origin = self._weld.wrench_on_item(data)
         caps = self._caps()
+        torque = self._moment_at_channels(data, force, torque_origin)
         lateral = float(np.hypot(force[0], force[1]))
         axial = float(force[2])
+        # The flesh presses on the tines with the lateral load and with the bearing couple that
+        # carries the moment about the row (pins turning in flesh, ``BEARING_COUPLE_FACTOR``):
+        # both make Coulomb friction along the tines.
+        couple = BEARING_COUPLE_FACTOR * min(abs(float(torque[0])), caps.torque_n_m[0]) \
+            / max(self._mean_inside_m(), TINE_THICKNESS_M)
         cap_axial = (caps.axial_in_n if axial > 0.0 else caps.axial_out_n) \
-            + caps.friction * min(lateral, caps.lateral_n)
+            + caps.friction * (min(lateral, caps.lateral_n) + couple)
         keep = np.ones(3)
         if lateral > caps.lateral_n:
             keep[0:2] = caps.lateral_n / lateral  # tearing across the tines
@@ -279,6 +292,23 @@ class SkewerModel:
         if self._weld.turn_to(data, torque, caps.torque_n_m):
             self._follow_tines(data)
         self._check_split(axial, float(force[1]))
+
+    def _mean_inside_m(self) -> float:
+        return float(self.inside_m[self.inserted].mean())
+
+    def _moment_at_channels(self, data: mujoco.MjData, force: np.ndarray,
+                            torque_origin: np.ndarray) -> np.ndarray:
+        """The weld's moment on the item taken about the middle of the inserted channels
+        (fork frame): the flesh around the tines carries it, not the item's origin where the
+        weld acts, so an item pierced off its centre of mass pries at the tines with its
+        weight's lever arm."""
+        R_fork = data.xmat[self._fork].reshape(3, 3)
+        origin = R_fork.T @ (data.xpos[self._food] - data.xpos[self._fork])
+        tines = self.inserted
+        mids = self._tips_fork[tines].copy()
+        mids[:, 2] -= self.depth_m[tines] - 0.5 * self.inside_m[tines]
+        lever = origin - mids.mean(axis=0)
+        return torque_origin + np.cross(lever, force)
 
     def _check_split(self, axial_n: float, across_row_n: float) -> None:
         """Brittle items: the tapered tips driven in wedge the item open across the row plane."""

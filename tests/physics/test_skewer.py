@@ -150,10 +150,12 @@ def test_an_item_whose_grip_is_below_its_weight_slides_off_vertical_tines_but_st
     from biteband_sim.foods.base import box_part
 
     # A 6 x 4 x 1.5 cm, 30 g slab, four tines through its top either way. On vertical tines
-    # (VS-0) the whole weight pulls along them; on TA's tines, 0.4 rad from vertical, 92 % of
-    # it does, over a 1/cos(0.4) longer channel, and the 39 % across them adds Coulomb
-    # friction. So a grip of 5.25 N/m per tine (measured thresholds: TA 4.5-5.0, VS 5.5-6.0)
-    # lets it slide off the vertical tines and keeps it on the tilted ones.
+    # through its centre (VS-0) the whole weight pulls along them. On TA's tines, 0.4 rad from
+    # vertical, 92 % of it does, over a 1/cos(0.4) longer channel; the 39 % across them adds
+    # Coulomb friction, and so does the bearing couple of the weight's lever: TA enters the
+    # top 12.6 mm short of the centre. A grip of 5.25 N/m per tine lets the slab slide off the
+    # vertical tines (measured threshold 5.5-6.0 N/m) and keeps it on the tilted ones (held
+    # down to 0.25 N/m, the lowest tried: the slab slides a few millimetres and jams).
     slab = box_part((0.06, 0.04, 0.015))
     material = replace(APPLE_MATERIAL, grip_n_per_m=5.25)
     _, vertical = _steady(_Shape(slab, material), "VS-0")
@@ -162,3 +164,25 @@ def test_an_item_whose_grip_is_below_its_weight_slides_off_vertical_tines_but_st
     assert vertical.outcome == Outcome.FAILURE.value
     assert vertical.reason in {"slipped_off_during_lift", "fell_during_hold"}
     assert tilted.outcome == Outcome.SUCCESS.value
+
+
+def test_an_item_pierced_off_its_centre_of_mass_is_pried_against_the_tines_and_stays_on():
+    from biteband_sim.foods.base import ConvexPart, box_part
+
+    # The same 6 x 4 x 1.5 cm, 30 g slab on vertical tines (VS-0), grip 4 N/m per tine: about
+    # 0.24 N along four 1.5 cm channels against its 0.29 N weight. Pierced through its centre
+    # it slides off (measured threshold 5.5-6.0 N/m). With its body shifted 12 mm across the
+    # tine row from the point the fork aims at, its weight pries at the tines with a 3.5 mN m
+    # lever, which the flesh carries as a bearing couple pressing 3 M / L on the channels:
+    # 0.7 N over 15 mm, whose friction (0.25) adds 0.18 N to the grip. As the slab slides the
+    # channels shorten and the couple grows, so it jams within millimetres and stays on (held
+    # down to 0.25 N/m, the lowest grip tried).
+    slab = box_part((0.06, 0.04, 0.015))
+    shifted = ConvexPart(slab.vertices_m + np.array([0.0, 0.012, 0.0]), slab.faces)
+    material = replace(APPLE_MATERIAL, grip_n_per_m=4.0)
+    _, centred = _steady(_Shape(slab, material), "VS-0")
+    _, off_centre = _steady(_Shape(shifted, material), "VS-0")
+    assert centred.tines_pierced >= 3 and off_centre.tines_pierced >= 3
+    assert centred.outcome == Outcome.FAILURE.value
+    assert centred.reason in {"slipped_off_during_lift", "fell_during_hold"}
+    assert off_centre.outcome == Outcome.SUCCESS.value
