@@ -14,7 +14,8 @@ from attempts must be rebuilt from them:
 5. ``results``: ``experiments/RESULTS.md`` and its figures, written from those run folders.
 
 Each step is a ``biteband`` (or script) command run in a subprocess; the chain stops at the first
-that fails. ``--from STEP`` resumes at a step; ``--dry-run`` prints the commands only.
+that fails. ``--from STEP`` resumes at a step (an experiment step interrupted mid-way keeps its
+finished trials: it runs with ``--resume``); ``--dry-run`` prints the commands only.
 """
 
 from __future__ import annotations
@@ -73,7 +74,7 @@ def plan(data: str, runs: str, seeds: int, workers: int, preamble: str | None = 
     results = [sys.executable, "experiments/write_results.py"]
     for name, out, sub in exp_runs:
         argv = ("biteband", *sub, "--seeds", str(seeds), *w, "--out", out)
-        steps.append(Step(name, argv))
+        steps.append(Step(name, (*argv, "--resume")))  # an interrupted run picks up its trials
         results += ["--run", out, "--command", "MUJOCO_GL=egl " + shlex.join(argv)]
     if preamble:
         results += ["--preamble", preamble]

@@ -15,11 +15,13 @@ R = TypeVar("R")
 
 
 def map_trials(fn: Callable[[T], R], items: Sequence[T], workers: int, desc: str,
-               progress: bool = True, unit: str = "attempt") -> list[R]:
+               progress: bool = True, unit: str = "attempt",
+               on_result: Callable[[int, R], None] | None = None) -> list[R]:
     """``[fn(x) for x in items]``, spread over ``workers`` processes (1: in this process).
 
     ``fn`` must be a module-level function (it is pickled). The progress bar goes to stderr and
-    counts ``unit``s (one per item).
+    counts ``unit``s (one per item). ``on_result(i, result)``, if given, is called in this
+    process as each result arrives, in input order (e.g. to save finished work).
     """
     if workers < 1:
         raise ConfigError(f"workers must be >= 1, got {workers}")
@@ -32,6 +34,8 @@ def map_trials(fn: Callable[[T], R], items: Sequence[T], workers: int, desc: str
             out = []
             for x in items:
                 out.append(fn(x))
+                if on_result is not None:
+                    on_result(len(out) - 1, out[-1])
                 bar.update(1)
             return out
         chunk = max(1, min(16, len(items) // (workers * 8) or 1))
@@ -40,6 +44,8 @@ def map_trials(fn: Callable[[T], R], items: Sequence[T], workers: int, desc: str
             out = []
             for result in pool.map(fn, items, chunksize=chunk):
                 out.append(result)
+                if on_result is not None:
+                    on_result(len(out) - 1, result)
                 bar.update(1)
             return out
     finally:

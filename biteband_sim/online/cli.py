@@ -45,6 +45,8 @@ def _common(p: argparse.ArgumentParser, default_out: str) -> None:
     p.add_argument("--alpha", type=float, default=defaults.ALPHA, help="LinUCB alpha (default %(default)s)")
     p.add_argument("--out", type=Path, default=Path(default_out), help="run folder (default %(default)s)")
     p.add_argument("--force", action="store_true", help="rerun into a folder that holds this same experiment")
+    p.add_argument("--resume", action="store_true",
+                   help="finish an interrupted run in --out: reuse its finished trials, run the rest")
     p.add_argument("--record-dir", type=Path, default=None,
                    help="write rerun recordings of every try of seed index 0 of each learner here")
     p.add_argument("--json", action="store_true", help="print summary.json instead of the table")
@@ -118,7 +120,7 @@ def _run_online(args: argparse.Namespace, build: Any) -> int:
 
         config, out = build()
         summary = run_experiment(config, out, args.workers, args.force, args.record_dir,
-                                 not args.no_progress, _command())
+                                 not args.no_progress, _command(), resume=args.resume)
     except BitebandError as exc:
         return _fail(exc)
     except OSError as exc:

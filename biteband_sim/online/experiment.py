@@ -6,11 +6,14 @@
 Trials (learner x seed index) run in worker processes (``evaluation.parallel.map_trials``,
 spawn pool); each is a pure function of its job, so the attempts table does not depend on the
 number of workers. The run folder receives ``config.json`` first (it claims the folder), then
-``attempts.parquet``, ``summary.json`` and the figures, each written atomically.
+each finished trial under ``trials/`` (``online.trial_cache``: what ``resume`` picks up after an
+interruption), then ``attempts.parquet``, ``summary.json`` and the figures, each written
+atomically; ``trials/`` goes once they are written.
 """
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 from typing import Any
@@ -22,6 +25,7 @@ from biteband_sim.online.config import ExperimentConfig, canonical_key, file_sha
 from biteband_sim.online.errors import ExperimentInputError
 from biteband_sim.online.run_folder import FORMAT_NAME, FORMAT_VERSION, check_run_folder, write_json
 from biteband_sim.online.trial import TrialJob, TrialResult, run_trial
+from biteband_sim.online.trial_cache import TrialCache
 
 SEEDING = ("world(food, generation) = SeedSequence(seed, spawn_key=(0, seed_index, FOOD_NAMES.index(food), "
            "generation)); policy = SeedSequence(seed, spawn_key=(1, LEARNERS.index(learner), seed_index)); "
@@ -69,12 +73,16 @@ def experiment_key(config: ExperimentConfig, inputs: dict[str, Any]) -> str:
 
 def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force: bool = False,
                    record_dir: Path | None = None, progress: bool = True,
-                   command: str | None = None) -> dict[str, Any]:
+                   command: str | None = None, resume: bool = False) -> dict[str, Any]:
     """Run ``config`` into the run folder ``out``; returns the summary (also in summary.json).
+
+    With ``resume``, the trials an interrupted run of the same experiment finished are reused
+    and only the others run; a run already complete is returned as it is.
 
     Raises:
         ExperimentInputError, FeaturizerError: a missing or mismatched input.
-        RunFolderError: ``out`` holds another experiment, or this one without ``force``.
+        RunFolderError: ``out`` holds another experiment, or this one without ``force`` or
+            ``resume``.
         OutputPathError: ``out`` or ``record_dir`` cannot be written.
         ConfigError: ``workers < 1``.
     """
@@ -87,7 +95,13 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
     best, inputs = check_inputs(config)
     key = experiment_key(config, inputs)
     out = Path(out)
-    check_run_folder(out, key, force)
+    check_run_folder(out, key, force, resume and not force)
+    cache = TrialCache(out, key)
+    if resume and not force and (out / "attempts.parquet").is_file() \
+            and (out / "summary.json").is_file():
+        return json.loads((out / "summary.json").read_text())  # complete: nothing to resume
+    if not resume or force:
+        cache.clear()
     for stale in ("attempts.parquet", "summary.json"):
         (out / stale).unlink(missing_ok=True)  # a forced rerun never leaves old results beside new config
     write_json(out / "config.json", {
@@ -100,11 +114,15 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
     jobs = [TrialJob(config, learner, s,
                      str(record_dir) if record_dir is not None and s == RECORDED_SEED_INDEX else None)
             for learner in config.learners for s in range(config.seeds)]
+    done = {i: r for i, r in enumerate(cache.load(j) for j in jobs) if r is not None}
+    todo = [i for i in range(len(jobs)) if i not in done]
     wall0 = time.perf_counter()
-    results: list[TrialResult] = map_trials(run_trial, jobs, workers,
-                                            f"{config.experiment} trials", progress,
-                                            unit="trial")
+    fresh: list[TrialResult] = map_trials(
+        run_trial, [jobs[i] for i in todo], workers, f"{config.experiment} trials", progress,
+        unit="trial", on_result=lambda k, result: cache.save(jobs[todo[k]], result))
     wall_s = time.perf_counter() - wall0
+    done.update(zip(todo, fresh))
+    results = [done[i] for i in range(len(jobs))]
     rows = [row for res in results for row in res.rows]
     from biteband_sim.online.table import write_attempts
 
@@ -117,9 +135,11 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
 
     summary = summarize(config, rows, best, info)
     summary["timing"] = {"workers": workers, "wall_time_s": round(wall_s, 2),
-                         "trial_wall_time_s": [r.wall_time_s for r in results]}
+                         "trial_wall_time_s": [r.wall_time_s for r in results],
+                         "resumed_trials": len(jobs) - len(todo)}
     summary["pretrain_rows"] = results[0].pretrain_rows if results else 0
     figures = write_figures(config, summary, out)
     summary["figures"] = [p.name for p in figures]
     write_json(out / "summary.json", summary)
+    cache.clear()
     return summary

@@ -7,7 +7,9 @@ number of workers or the recording folder). Policy, checked before any work:
 
 * a missing or empty folder is used;
 * a folder whose config.json has another key holds a DIFFERENT experiment: refused;
-* a folder with the same key already holds this run: refused unless ``force`` (then rewritten);
+* a folder with the same key already holds this run: refused unless ``force`` (then rewritten)
+  or ``resume`` (its finished trials, kept under ``trials/`` while a run is in progress, are
+  reused and only the rest run);
 * a non-empty folder without a run config.json: refused (it is not ours to fill).
 """
 
@@ -25,12 +27,12 @@ FORMAT_NAME = "biteband-online-run"
 FORMAT_VERSION = 1
 
 
-def check_run_folder(out: Path, key: str, force: bool) -> None:
+def check_run_folder(out: Path, key: str, force: bool, resume: bool = False) -> None:
     """Apply the policy above; create the folder when missing.
 
     Raises:
-        RunFolderError: the folder holds another experiment, this one (without ``force``), or
-            unrelated files.
+        RunFolderError: the folder holds another experiment, this one (without ``force`` or
+            ``resume``), or unrelated files.
         OutputPathError: the folder cannot be created.
     """
     if out.exists() and not out.is_dir():
@@ -49,8 +51,8 @@ def check_run_folder(out: Path, key: str, force: bool) -> None:
         if old_key != key:
             what = f"{old.get('config', {}).get('experiment')} (key {str(old_key)[:12]})"
             raise RunFolderError(f"--out {out} already holds a different experiment, {what}; give a new folder")
-        if not force:
-            raise RunFolderError(f"--out {out} already holds this experiment (key {key[:12]}); pass --force to rerun it")
+        if not (force or resume):
+            raise RunFolderError(f"--out {out} already holds this experiment (key {key[:12]}); pass --resume to finish it or --force to rerun it")
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

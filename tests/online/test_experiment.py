@@ -121,3 +121,42 @@ def test_a_short_experiment_2_pretrains_and_draws_figures_7_and_8(tiny_checkpoin
     assert [b["food"] for b in summary["learners"]["linucb"]["blocks"]] == ["banana", "grape", "banana"]
     ucb = summary["fig8"]["success_ucb_per_pitch"]
     assert set(ucb) == {"VS", "TV", "TA"} and all(len(v) == 3 for v in ucb.values())
+
+
+def test_an_interrupted_run_resumes_from_its_finished_trials(run_a, tiny_checkpoint, best_sets_file,
+                                                             tmp_path, monkeypatch):
+    import biteband_sim.online.experiment as experiment
+    from biteband_sim.online.trial import run_trial
+
+    def interrupted(job):
+        if job.learner == "linucb":
+            raise KeyboardInterrupt
+        return run_trial(job)
+
+    out = tmp_path / "run"
+    monkeypatch.setattr(experiment, "run_trial", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        run_experiment(_config(tiny_checkpoint, best_sets_file), out, workers=1, progress=False)
+    assert [p.name for p in (out / "trials").iterdir()] == ["greedy-seed000.pkl"]
+    assert not (out / "attempts.parquet").exists()
+
+    def only_linucb(job):
+        assert job.learner == "linucb", "a finished trial was run again"
+        return run_trial(job)
+
+    monkeypatch.setattr(experiment, "run_trial", only_linucb)
+    summary = run_experiment(_config(tiny_checkpoint, best_sets_file), out, workers=1,
+                             progress=False, resume=True)
+    assert summary["timing"]["resumed_trials"] == 1
+    assert not (out / "trials").exists()
+
+    def strip(rows):
+        return [{k: v for k, v in r.items() if k not in WALL_TIME_COLUMNS} for r in rows]
+
+    assert strip(read_attempts(out / "attempts.parquet")) == \
+        strip(read_attempts(run_a[0] / "attempts.parquet"))
+    # Resuming a finished run does no work and returns its summary.
+    monkeypatch.setattr(experiment, "run_trial", None)
+    again = run_experiment(_config(tiny_checkpoint, best_sets_file), out, workers=1,
+                           progress=False, resume=True)
+    assert again == json.loads((out / "summary.json").read_text())

@@ -36,3 +36,13 @@ def test_a_folder_of_unrelated_files_is_refused(tmp_path):
     (tmp_path / "run" / "notes.txt").write_text("x")
     with pytest.raises(RunFolderError, match="not empty"):
         check_run_folder(tmp_path / "run", "k", force=True)
+
+
+def test_the_same_experiment_may_be_resumed(tmp_path):
+    _claim(tmp_path / "run", "mine")
+    with pytest.raises(RunFolderError, match="--resume to finish it or --force"):
+        check_run_folder(tmp_path / "run", "mine", force=False)
+    check_run_folder(tmp_path / "run", "mine", force=False, resume=True)
+    _claim(tmp_path / "other", "theirs")
+    with pytest.raises(RunFolderError, match="different experiment"):
+        check_run_folder(tmp_path / "other", "mine", force=False, resume=True)
