@@ -16,12 +16,15 @@ R = TypeVar("R")
 
 def map_trials(fn: Callable[[T], R], items: Sequence[T], workers: int, desc: str,
                progress: bool = True, unit: str = "attempt",
-               on_result: Callable[[int, R], None] | None = None) -> list[R]:
+               on_result: Callable[[int, R], None] | None = None,
+               chunksize: int | None = None) -> list[R]:
     """``[fn(x) for x in items]``, spread over ``workers`` processes (1: in this process).
 
     ``fn`` must be a module-level function (it is pickled). The progress bar goes to stderr and
     counts ``unit``s (one per item). ``on_result(i, result)``, if given, is called in this
-    process as each result arrives, in input order (e.g. to save finished work).
+    process as each result arrives, in input order (e.g. to save finished work). Items go to the
+    workers ``chunksize`` at a time (default: a few per worker's share, for short items); a
+    chunk's results arrive together.
     """
     if workers < 1:
         raise ConfigError(f"workers must be >= 1, got {workers}")
@@ -38,7 +41,7 @@ def map_trials(fn: Callable[[T], R], items: Sequence[T], workers: int, desc: str
                     on_result(len(out) - 1, out[-1])
                 bar.update(1)
             return out
-        chunk = max(1, min(16, len(items) // (workers * 8) or 1))
+        chunk = chunksize or max(1, min(16, len(items) // (workers * 8) or 1))
         ctx = mp.get_context("spawn")  # no inherited MuJoCo/GL state; same on every platform
         with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
             out = []

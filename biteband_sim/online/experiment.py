@@ -119,7 +119,8 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
     wall0 = time.perf_counter()
     fresh: list[TrialResult] = map_trials(
         run_trial, [jobs[i] for i in todo], workers, f"{config.experiment} trials", progress,
-        unit="trial", on_result=lambda k, result: cache.save(jobs[todo[k]], result))
+        unit="trial", on_result=lambda k, result: cache.save(jobs[todo[k]], result),
+        chunksize=1)  # trials take tens of seconds: hand them out (and save them) one by one
     wall_s = time.perf_counter() - wall0
     done.update(zip(todo, fresh))
     results = [done[i] for i in range(len(jobs))]
