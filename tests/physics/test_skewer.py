@@ -146,6 +146,17 @@ def test_ta_pushes_a_slice_met_across_its_width_and_carries_one_entered_along_it
     assert along.outcome == Outcome.SUCCESS.value
 
 
+def _assert_slides_off_and_stays_on(slides, stays):
+    """Both (food, action) attempts pierce with 3-4 tines; the first loses the item, the
+    second carries it."""
+    _, lost = _steady(*slides)
+    _, held = _steady(*stays)
+    assert lost.tines_pierced >= 3 and held.tines_pierced >= 3
+    assert lost.outcome == Outcome.FAILURE.value
+    assert lost.reason in {"slipped_off_during_lift", "fell_during_hold"}
+    assert held.outcome == Outcome.SUCCESS.value
+
+
 def test_an_item_whose_grip_is_below_its_weight_slides_off_vertical_tines_but_stays_on_tilted_ones():
     from biteband_sim.foods.base import box_part
 
@@ -156,14 +167,8 @@ def test_an_item_whose_grip_is_below_its_weight_slides_off_vertical_tines_but_st
     # top 12.6 mm short of the centre. A grip of 5.25 N/m per tine lets the slab slide off the
     # vertical tines (measured threshold 5.5-6.0 N/m) and keeps it on the tilted ones (held
     # down to 0.25 N/m, the lowest tried: the slab slides a few millimetres and jams).
-    slab = box_part((0.06, 0.04, 0.015))
-    material = replace(APPLE_MATERIAL, grip_n_per_m=5.25)
-    _, vertical = _steady(_Shape(slab, material), "VS-0")
-    _, tilted = _steady(_Shape(slab, material), "TA-0")
-    assert vertical.tines_pierced >= 3 and tilted.tines_pierced >= 3
-    assert vertical.outcome == Outcome.FAILURE.value
-    assert vertical.reason in {"slipped_off_during_lift", "fell_during_hold"}
-    assert tilted.outcome == Outcome.SUCCESS.value
+    slab = _Shape(box_part((0.06, 0.04, 0.015)), replace(APPLE_MATERIAL, grip_n_per_m=5.25))
+    _assert_slides_off_and_stays_on((slab, "VS-0"), (slab, "TA-0"))
 
 
 def test_an_item_pierced_off_its_centre_of_mass_is_pried_against_the_tines_and_stays_on():
@@ -180,9 +185,5 @@ def test_an_item_pierced_off_its_centre_of_mass_is_pried_against_the_tines_and_s
     slab = box_part((0.06, 0.04, 0.015))
     shifted = ConvexPart(slab.vertices_m + np.array([0.0, 0.012, 0.0]), slab.faces)
     material = replace(APPLE_MATERIAL, grip_n_per_m=4.0)
-    _, centred = _steady(_Shape(slab, material), "VS-0")
-    _, off_centre = _steady(_Shape(shifted, material), "VS-0")
-    assert centred.tines_pierced >= 3 and off_centre.tines_pierced >= 3
-    assert centred.outcome == Outcome.FAILURE.value
-    assert centred.reason in {"slipped_off_during_lift", "fell_during_hold"}
-    assert off_centre.outcome == Outcome.SUCCESS.value
+    _assert_slides_off_and_stays_on((_Shape(slab, material), "VS-0"),
+                                    (_Shape(shifted, material), "VS-0"))
