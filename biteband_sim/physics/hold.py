@@ -28,6 +28,7 @@ import numpy as np
 # rest pose.
 WELD_SOLREF = (-2500.0, -10.0)
 WELD_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
+_EQUALITY = int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)
 
 
 @dataclass(frozen=True)
@@ -92,10 +93,10 @@ class WeldHold:
         n = data.nefc
         vec = np.zeros(n)
         if data.ne == 6 and n >= 6 and data.efc_id[0] == self.eq_id and \
-                data.efc_type[0] == mujoco.mjtConstraint.mjCNSTR_EQUALITY:
+                data.efc_type[0] == _EQUALITY:
             vec[:6] = data.efc_force[:6]  # equality rows come first: the weld is the only one
         else:
-            mask = (data.efc_type[:n] == mujoco.mjtConstraint.mjCNSTR_EQUALITY) & \
+            mask = (data.efc_type[:n] == _EQUALITY) & \
                 (data.efc_id[:n] == self.eq_id)
             if not mask.any():
                 return np.zeros(3), np.zeros(3)
@@ -121,6 +122,10 @@ class WeldHold:
                 caps_n_m: tuple[float, float, float]) -> bool:
         """Turn the weld's rest pose toward the item's pose about each fork axis whose torque
         exceeds its cap (the tines turn in the flesh); True if it turned."""
+        tx, ty, tz = torque.tolist()
+        cx, cy, cz = caps_n_m
+        if abs(tx) <= cx and abs(ty) <= cy and abs(tz) <= cz:  # the common case, in scalars
+            return False
         over = np.abs(torque) > np.asarray(caps_n_m)
         if not over.any():
             return False

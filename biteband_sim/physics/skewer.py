@@ -267,48 +267,63 @@ class SkewerModel:
         offset that the excess carries (the constraint force is proportional to its offset), so
         the load falls back to the cap while the tines slide, tear or turn."""
         force, torque_origin = self._weld.wrench_on_item(data)
-        caps = self._caps()
-        torque = self._moment_at_channels(data, force, torque_origin)
+        tines = [t for t in range(collision.N_TINES) if self.inserted[t]]
+        caps = self._caps(tines)
+        torque = self._moment_at_channels(data, tines, force, torque_origin)
         lateral = float(np.hypot(force[0], force[1]))
         axial = float(force[2])
         # The flesh presses on the tines with the lateral load and with the bearing couple that
         # carries the moment about the row (pins turning in flesh, ``BEARING_COUPLE_FACTOR``):
         # both make Coulomb friction along the tines.
         couple = BEARING_COUPLE_FACTOR * min(abs(float(torque[0])), caps.torque_n_m[0]) \
-            / max(self._mean_inside_m(), TINE_THICKNESS_M)
+            / max(self._mean_inside_m(tines), TINE_THICKNESS_M)
         cap_axial = (caps.axial_in_n if axial > 0.0 else caps.axial_out_n) \
             + caps.friction * (min(lateral, caps.lateral_n) + couple)
-        keep = np.ones(3)
+        keep_across = keep_along = 1.0
         if lateral > caps.lateral_n:
-            keep[0:2] = caps.lateral_n / lateral  # tearing across the tines
+            keep_across = caps.lateral_n / lateral  # tearing across the tines
             self.tear_events += 1
         if abs(axial) > cap_axial:
-            keep[2] = cap_axial / abs(axial)  # sliding along them
-        if keep.min() < 1.0:
-            move = self._weld.give_way(data, keep)
-            if keep[0] < 1.0:
+            keep_along = cap_axial / abs(axial)  # sliding along them
+        if keep_across < 1.0 or keep_along < 1.0:
+            move = self._weld.give_way(data, np.array((keep_across, keep_across, keep_along)))
+            if keep_across < 1.0:
                 self.slot_m += float(np.hypot(move[0], move[1]))
                 self._follow_tines(data)
         if self._weld.turn_to(data, torque, caps.torque_n_m):
             self._follow_tines(data)
         self._check_split(axial, float(force[1]))
 
-    def _mean_inside_m(self) -> float:
-        return float(self.inside_m[self.inserted].mean())
+    def _mean_inside_m(self, tines: list[int]) -> float:
+        total = 0.0
+        for t in tines:
+            total += float(self.inside_m[t])
+        return total / len(tines)
 
-    def _moment_at_channels(self, data: mujoco.MjData, force: np.ndarray,
+    def _moment_at_channels(self, data: mujoco.MjData, tines: list[int], force: np.ndarray,
                             torque_origin: np.ndarray) -> np.ndarray:
         """The weld's moment on the item taken about the middle of the inserted channels
         (fork frame): the flesh around the tines carries it, not the item's origin where the
         weld acts, so an item pierced off its centre of mass pries at the tines with its
-        weight's lever arm."""
+        weight's lever arm.
+
+        Plain arithmetic over the (at most four) inserted tines, in the order numpy's mean and
+        cross would use (so the results are the same to the bit): this runs every step.
+        """
         R_fork = data.xmat[self._fork].reshape(3, 3)
-        origin = R_fork.T @ (data.xpos[self._food] - data.xpos[self._fork])
-        tines = self.inserted
-        mids = self._tips_fork[tines].copy()
-        mids[:, 2] -= self.depth_m[tines] - 0.5 * self.inside_m[tines]
-        lever = origin - mids.mean(axis=0)
-        return torque_origin + np.cross(lever, force)
+        ox, oy, oz = (R_fork.T @ (data.xpos[self._food] - data.xpos[self._fork])).tolist()
+        mx = my = mz = 0.0
+        for t in tines:
+            tx, ty, tz = self._tips_fork[t].tolist()
+            mx += tx
+            my += ty
+            mz += tz - (float(self.depth_m[t]) - 0.5 * float(self.inside_m[t]))
+        n = len(tines)
+        lx, ly, lz = ox - mx / n, oy - my / n, oz - mz / n
+        fx, fy, fz = force.tolist()
+        tx0, ty0, tz0 = torque_origin.tolist()
+        return np.array((tx0 + (ly * fz - lz * fy), ty0 + (lz * fx - lx * fz),
+                         tz0 + (lx * fy - ly * fx)))
 
     def _check_split(self, axial_n: float, across_row_n: float) -> None:
         """Brittle items: the tapered tips driven in wedge the item open across the row plane."""
@@ -320,7 +335,7 @@ class SkewerModel:
         if opening > self._split_force_n:
             self._split()
 
-    def _caps(self) -> HoldCaps:
+    def _caps(self, tines: list[int]) -> HoldCaps:
         """What the flesh around the inserted lengths carries (see ``physics/hold.py``).
 
         Plain arithmetic over the (at most four) inserted tines: this runs every physics step.
@@ -334,7 +349,6 @@ class SkewerModel:
         # A punctured skin clamps the shank: Coulomb friction of its ring, whose force is
         # bounded by the skin's tear strength.
         ring = mat.friction_steel * mat.skin_tear_force_n * scale
-        tines = [int(t) for t in np.flatnonzero(self.inserted)]
         centre = sum(float(self._tips_fork[t, 0]) for t in tines) / len(tines)
         lateral = grip_total = bend = tilt_y = spin = 0.0
         tips_in = 0

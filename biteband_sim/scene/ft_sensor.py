@@ -38,6 +38,7 @@ class ForceTorqueSensor:
         self._subtree_mass = float(model.body_subtreemass[self._fork_body])
         self._rng = rng
         self._noise = np.array([force_noise_n] * 3 + [torque_noise_nm] * 3)
+        self._noisy = bool(self._noise.any())
         self._bias = np.zeros(6)
         self._gravity = np.array(model.opt.gravity, dtype=float)
         self._minus_weight = -self._subtree_mass * self._gravity  # world frame [N]
@@ -48,8 +49,9 @@ class ForceTorqueSensor:
         out = np.empty(6)
         out[:3] = data.sensordata[self._force_adr:self._force_adr + 3]
         out[3:] = data.sensordata[self._torque_adr:self._torque_adr + 3]
-        if self._noise.any():
-            out += self._rng.normal(0.0, self._noise)
+        if self._noisy:
+            # The same draws as ``normal(0, sigma)`` (loc + sigma * z), at a tenth of the cost.
+            out += self._rng.standard_normal(6) * self._noise
         return out
 
     def own_weight(self, data: mujoco.MjData) -> np.ndarray:
