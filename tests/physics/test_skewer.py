@@ -187,3 +187,23 @@ def test_an_item_pierced_off_its_centre_of_mass_is_pried_against_the_tines_and_s
     material = replace(APPLE_MATERIAL, grip_n_per_m=4.0)
     _assert_slides_off_and_stays_on((_Shape(slab, material), "VS-0"),
                                     (_Shape(shifted, material), "VS-0"))
+
+
+def test_the_moment_about_the_channels_is_the_weld_torque_plus_the_lever_of_its_force():
+    # The per-step scalar arithmetic must equal the vector formula M = T + (o - c) x F, with c
+    # the mean of the inserted channels' middles (fork frame), to the bit.
+    sim, record = _attempt(Apple())
+    assert record.outcome == "success"  # the item still hangs from the tines
+    skewer, data = sim.skewer, sim.data
+    tines = [int(t) for t in np.flatnonzero(skewer.inserted)]
+    assert len(tines) >= 2
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        force, torque = rng.normal(size=3), rng.normal(size=3) * 1e-2
+        R_fork = data.xmat[skewer._fork].reshape(3, 3)
+        origin = R_fork.T @ (data.xpos[skewer._food] - data.xpos[skewer._fork])
+        mids = skewer._tips_fork[tines].copy()
+        mids[:, 2] -= skewer.depth_m[tines] - 0.5 * skewer.inside_m[tines]
+        expected = torque + np.cross(origin - mids.mean(axis=0), force)
+        got = skewer._moment_at_channels(data, tines, force, torque)
+        np.testing.assert_array_equal(got, expected)
