@@ -14,7 +14,12 @@ imported only by the modules that need them.
 
 from biteband_sim.bandit.comparator import PiStar, fit_pi_star
 from biteband_sim.bandit.dataset import LoggedDataset, load_dataset, save_dataset
-from biteband_sim.bandit.doubly_robust import dr_losses, herding_imputation, herding_losses
+from biteband_sim.bandit.doubly_robust import (
+    action_means,
+    dr_losses,
+    herding_imputation,
+    herding_losses,
+)
 from biteband_sim.bandit.environment import BiteEnvironment, make_environment, pool_costs
 from biteband_sim.bandit.epsilon_greedy import EpsilonGreedy, EpsilonGreedyConfig, Greedy
 from biteband_sim.bandit.errors import DatasetError, InvalidInput, PolicyFileError
@@ -59,6 +64,7 @@ __all__ = [
     "UniformRandom",
     "dr_losses",
     "fit_pi_star",
+    "action_means",
     "herding_imputation",
     "herding_losses",
     "load",

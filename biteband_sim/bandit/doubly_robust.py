@@ -26,13 +26,24 @@ from biteband_sim.bandit.dataset import LoggedDataset
 from biteband_sim.bandit.errors import DatasetError
 
 
-def herding_imputation(dataset: LoggedDataset) -> np.ndarray:
+def action_means(dataset: LoggedDataset) -> np.ndarray:
+    """Mean logged loss of each action over all foods, (n_actions,); NaN where never logged."""
+    k = dataset.n_actions
+    sums = np.bincount(dataset.action, weights=dataset.loss, minlength=k).astype(np.float64)
+    counts = np.bincount(dataset.action, minlength=k).astype(np.float64)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(counts > 0, sums / np.maximum(counts, 1.0), np.nan)
+
+
+def herding_imputation(dataset: LoggedDataset, fallback: np.ndarray | None = None) -> np.ndarray:
     """``l_hat[food, a]``: mean logged loss of action a on that food, (n_foods, n_actions).
 
-    A (food, action) pair never logged falls back to that action's mean over all foods.
+    A (food, action) pair never logged falls back to that action's mean over all foods; an
+    action never logged on any of the log's foods (every try of it discarded) to ``fallback``
+    (n_actions,), e.g. ``action_means`` of another log, when given.
 
     Raises:
-        DatasetError: an action never logged at all (nothing to impute from).
+        DatasetError: an action never logged at all and no finite fallback for it.
     """
     n_foods, k = len(dataset.food_names), dataset.n_actions
     sums = np.zeros((n_foods, k))
@@ -40,16 +51,24 @@ def herding_imputation(dataset: LoggedDataset) -> np.ndarray:
     np.add.at(sums, (dataset.food, dataset.action), dataset.loss)
     np.add.at(counts, (dataset.food, dataset.action), 1.0)
     per_action = counts.sum(axis=0)
-    if np.any(per_action == 0):
-        never = [int(a) for a in np.flatnonzero(per_action == 0)]
-        raise DatasetError(f"actions {never} never logged; herding cannot impute them")
-    fallback = sums.sum(axis=0) / per_action  # (K,)
     with np.errstate(invalid="ignore", divide="ignore"):
-        means = np.where(counts > 0, sums / np.maximum(counts, 1.0), fallback[None, :])
+        across = sums.sum(axis=0) / per_action  # (K,), NaN where never logged
+    never = per_action == 0
+    if np.any(never):
+        if fallback is not None:
+            fallback = np.asarray(fallback, np.float64)
+            if fallback.shape != (k,):
+                raise DatasetError(f"fallback must have shape ({k},), got {fallback.shape}")
+            across = np.where(never, fallback, across)
+        missing = [int(a) for a in np.flatnonzero(never & ~np.isfinite(across))]
+        if missing:
+            raise DatasetError(f"actions {missing} never logged; herding cannot impute them")
+    with np.errstate(invalid="ignore", divide="ignore"):
+        means = np.where(counts > 0, sums / np.maximum(counts, 1.0), across[None, :])
     return means
 
 
-def _leave_one_out_observed(dataset: LoggedDataset) -> np.ndarray:
+def _leave_one_out_observed(dataset: LoggedDataset, fallback: np.ndarray | None) -> np.ndarray:
     """Herding mean of each item's logged (food, action) cell without the item itself, (n,)."""
     n_foods, k = len(dataset.food_names), dataset.n_actions
     sums = np.zeros((n_foods, k))
@@ -61,7 +80,7 @@ def _leave_one_out_observed(dataset: LoggedDataset) -> np.ndarray:
     # Alone in its cell: fall back to the action's mean over the other foods' items.
     act_sum = sums.sum(axis=0)[dataset.action] - dataset.loss
     act_n = counts.sum(axis=0)[dataset.action] - 1.0
-    plain = herding_imputation(dataset)[dataset.food, dataset.action]
+    plain = herding_imputation(dataset, fallback)[dataset.food, dataset.action]
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(
             cell_n > 0,
@@ -71,7 +90,8 @@ def _leave_one_out_observed(dataset: LoggedDataset) -> np.ndarray:
 
 
 def dr_losses(
-    dataset: LoggedDataset, imputed: np.ndarray | None = None, *, leave_one_out: bool = True
+    dataset: LoggedDataset, imputed: np.ndarray | None = None, *, leave_one_out: bool = True,
+    fallback: np.ndarray | None = None,
 ) -> np.ndarray:
     """Doubly robust loss vector of every logged item, (n, n_actions).
 
@@ -81,12 +101,14 @@ def dr_losses(
             is); default herding on ``dataset``.
         leave_one_out: with the default herding, impute each item's logged entry from the
             other items (see module docstring); False is the paper's literal formula.
+        fallback: with the default herding, the loss imputed for an action never logged on
+            any of the log's foods, (n_actions,) (see ``herding_imputation``).
 
     Raises:
         DatasetError: ``imputed`` of the wrong shape, or an action never logged.
     """
     if imputed is None:
-        l_hat = herding_imputation(dataset)
+        l_hat = herding_imputation(dataset, fallback)
     else:
         l_hat = np.asarray(imputed, np.float64)
         leave_one_out = False
@@ -98,7 +120,7 @@ def dr_losses(
     rows = np.arange(dataset.n)
     out = l_hat[dataset.food].copy()  # (n, K)
     if leave_one_out:
-        observed = _leave_one_out_observed(dataset)
+        observed = _leave_one_out_observed(dataset, fallback)
     else:
         observed = out[rows, dataset.action]
     out[rows, dataset.action] = observed + (dataset.loss - observed) / dataset.propensity

@@ -21,7 +21,7 @@ import torch
 
 from biteband_sim.actions import N_ACTIONS
 from biteband_sim.bandit.dataset import LoggedDataset
-from biteband_sim.bandit.doubly_robust import dr_losses, herding_imputation
+from biteband_sim.bandit.doubly_robust import action_means, dr_losses, herding_imputation
 from biteband_sim.features.errors import TrainingDataError
 
 
@@ -59,7 +59,8 @@ def placeholder_log(table: pd.DataFrame, food_names: tuple[str, ...]) -> LoggedD
     )
 
 
-def dr_success_targets(log: LoggedDataset, reference: LoggedDataset | None = None) -> np.ndarray:
+def dr_success_targets(log: LoggedDataset, reference: LoggedDataset | None = None,
+                       fallback_from: LoggedDataset | None = None) -> np.ndarray:
     """Doubly robust success estimates ``1 - l_DR``, (n, 6).
 
     Args:
@@ -68,9 +69,13 @@ def dr_success_targets(log: LoggedDataset, reference: LoggedDataset | None = Non
             leave-one-out correction of ``dr_losses`` (training targets). A disjoint log (the
             training split, for validation rows): its food means, used as is, which keeps the
             validation estimate unbiased and independent of the validation outcomes' imputation.
+        fallback_from: without ``reference``, the log whose per-action mean loss is imputed
+            for an action that ``log`` never logged (every try of it on these foods discarded,
+            e.g. TA-0 on carrot sticks); without it such an action is an error.
     """
     if reference is None:
-        return 1.0 - dr_losses(log)
+        fallback = None if fallback_from is None else action_means(fallback_from)
+        return 1.0 - dr_losses(log, fallback=fallback)
     return 1.0 - dr_losses(log, imputed=herding_imputation(reference))
 
 

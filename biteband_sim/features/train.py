@@ -293,7 +293,9 @@ def train_featurizer(dataset: CropSource, config: TrainConfig, *, data_path: str
         excluded_report: dict[str, dict[str, Any]] = {}
         if split.excluded.size:
             ex_log = placeholder_log(table.iloc[split.excluded], excluded_present)
-            ex_t = dr_success_targets(ex_log)
+            # A strategy whose every try on the excluded foods was discarded has no outcome
+            # there: it is imputed with its mean over the training foods.
+            ex_t = dr_success_targets(ex_log, fallback_from=train_log)
             ex_rgb, ex_depth = dataset.crops(split.excluded)
             ex_pred = _predict(model, ex_rgb, ex_depth)
             excluded_report = greedy_report(foods[split.excluded], ex_pred, ex_t,

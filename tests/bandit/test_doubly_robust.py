@@ -1,6 +1,14 @@
 import numpy as np
+import pytest
 
-from biteband_sim.bandit import LoggedDataset, dr_losses, herding_imputation, herding_losses
+from biteband_sim.bandit import (
+    LoggedDataset,
+    action_means,
+    dr_losses,
+    herding_imputation,
+    herding_losses,
+)
+from biteband_sim.bandit.errors import DatasetError
 
 
 def test_dr_is_unbiased_while_herding_is_biased(small_log):
@@ -45,3 +53,30 @@ def test_dr_formula_on_a_tiny_log():
     # leave-one-out: item 0's logged cell mean without itself is 0.0, item 1's is 1.0
     loo = np.array([[0.0 + 1.0 / 0.5, 1.0], [1.0 - 1.0 / 0.5, 1.0], [0.5, 1.0], [0.5, 1.0]])
     np.testing.assert_allclose(dr_losses(log), loo)
+
+
+def test_an_action_never_logged_is_an_error_unless_a_fallback_is_given():
+    # Every try of action 2 was discarded on these foods: nothing to impute from, unless the
+    # caller names a fallback (another log's per-action means); logged entries are unchanged.
+    log = LoggedDataset(np.ones((4, 1)), np.array([0, 0, 1, 1]), ("carrot", "celery"),
+                        np.array([0, 1, 0, 1]), np.array([1.0, 0.0, 1.0, 1.0]),
+                        np.full(4, 1.0 / 3.0), n_actions=3)
+    with pytest.raises(DatasetError, match=r"actions \[2\] never logged"):
+        herding_imputation(log)
+    with pytest.raises(DatasetError, match=r"actions \[2\] never logged"):
+        herding_imputation(log, fallback=np.array([0.5, 0.5, np.nan]))
+    with pytest.raises(DatasetError, match="shape"):
+        herding_imputation(log, fallback=np.zeros(2))
+    l_hat = herding_imputation(log, fallback=np.array([9.0, 9.0, 0.25]))
+    np.testing.assert_allclose(l_hat, [[1.0, 0.0, 0.25], [1.0, 1.0, 0.25]])
+    with_fb = dr_losses(log, fallback=np.array([9.0, 9.0, 0.25]))
+    np.testing.assert_allclose(with_fb[:, 2], 0.25)
+    # The logged actions' entries do not depend on the fallback.
+    np.testing.assert_array_equal(with_fb[:, :2],
+                                  dr_losses(log, fallback=np.array([0.0, 0.0, 0.75]))[:, :2])
+
+
+def test_action_means_are_over_all_foods_and_nan_where_never_logged():
+    log = LoggedDataset(np.ones((3, 1)), np.array([0, 1, 1]), ("a", "b"), np.array([0, 0, 2]),
+                        np.array([1.0, 0.0, 1.0]), np.full(3, 0.5), n_actions=3)
+    np.testing.assert_array_equal(action_means(log), [0.5, np.nan, 1.0])

@@ -5,7 +5,9 @@ import pandas as pd
 import pytest
 import torch
 
+from biteband_sim.bandit import LoggedDataset
 from biteband_sim.bandit.doubly_robust import dr_losses, herding_imputation
+from biteband_sim.bandit.errors import DatasetError
 from biteband_sim.features.errors import TrainingDataError
 from biteband_sim.features.targets import dr_success_targets, masked_mse, placeholder_log, usable_rows
 
@@ -64,3 +66,16 @@ def test_masked_mse_ignores_masked_and_nan_entries():
     mask = torch.tensor([[True, True], [True, False]])
     assert float(masked_mse(pred, target, mask)) == pytest.approx((1.0 + 0.0) / 2)
     assert float(masked_mse(pred, torch.full_like(pred, float("nan")))) == 0.0
+
+
+def test_an_action_never_logged_on_the_scored_foods_takes_the_fallback_logs_mean():
+    # Excluded-food evaluation: carrot's TA-0 tries were all discarded, so its success there
+    # is imputed with the training foods' mean for that action.
+    scored = LoggedDataset(np.ones((2, 1)), np.array([0, 0]), ("carrot",), np.array([0, 1]),
+                           np.array([1.0, 0.0]), np.full(2, 1.0 / 3.0), n_actions=3)
+    train = LoggedDataset(np.ones((3, 1)), np.array([0, 0, 0]), ("apple",), np.array([2, 2, 0]),
+                          np.array([1.0, 0.0, 0.0]), np.full(3, 1.0 / 3.0), n_actions=3)
+    with pytest.raises(DatasetError, match="never logged"):
+        dr_success_targets(scored)
+    s = dr_success_targets(scored, fallback_from=train)
+    np.testing.assert_allclose(s[:, 2], 0.5)
