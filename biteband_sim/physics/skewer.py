@@ -198,6 +198,10 @@ class SkewerModel:
             self._tine_index[gid] = tine
         self._is_food_geom = np.zeros(model.ngeom, dtype=bool)
         self._is_food_geom[self._food_geoms] = True
+        # The same as one lookup per contact pair: the tine of a food-tine pair, else -1.
+        self._pair_tine = np.where(self._is_food_geom[:, None], self._tine_index[None, :],
+                                   np.where(self._is_food_geom[None, :],
+                                            self._tine_index[:, None], -1))
 
     # -- queries -----------------------------------------------------------------------------
     @property
@@ -391,8 +395,7 @@ class SkewerModel:
         if ncon:
             geom = data.contact.geom[:ncon]
             g1, g2 = geom[:, 0], geom[:, 1]
-            tine_of = np.where(self._is_food_geom[g1], self._tine_index[g2],
-                               np.where(self._is_food_geom[g2], self._tine_index[g1], -1))
+            tine_of = self._pair_tine[g1, g2]
             hits = np.flatnonzero(tine_of >= 0)
         if hits.size == 0:
             if self._any_push:
