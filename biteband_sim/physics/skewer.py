@@ -192,16 +192,14 @@ class SkewerModel:
         for i, (nrm, off) in enumerate(zip(self._planes.normals, self._planes.offsets)):
             self._normals[i, :len(off)] = nrm
             self._offsets[i, :len(off)] = off
-        # Geom id -> tine index (-1: not a tine), and a food-geom mask, for the contact scan.
-        self._tine_index = np.full(model.ngeom, -1, dtype=np.int64)
+        # Contact scan: (geom 1, geom 2) -> the tine of a food-tine pair, else -1.
+        tine_index = np.full(model.ngeom, -1, dtype=np.int64)
         for gid, tine in self._tine_of_geom.items():
-            self._tine_index[gid] = tine
-        self._is_food_geom = np.zeros(model.ngeom, dtype=bool)
-        self._is_food_geom[self._food_geoms] = True
-        # The same as one lookup per contact pair: the tine of a food-tine pair, else -1.
-        self._pair_tine = np.where(self._is_food_geom[:, None], self._tine_index[None, :],
-                                   np.where(self._is_food_geom[None, :],
-                                            self._tine_index[:, None], -1))
+            tine_index[gid] = tine
+        is_food = np.zeros(model.ngeom, dtype=bool)
+        is_food[self._food_geoms] = True
+        self._pair_tine = np.where(is_food[:, None], tine_index[None, :],
+                                   np.where(is_food[None, :], tine_index[:, None], -1))
 
     # -- queries -----------------------------------------------------------------------------
     @property
