@@ -8,8 +8,10 @@ firmware's 36 deg/s for the large joints and 48 deg/s for the small ones).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import daqp
 import mink
 import mujoco
 import numpy as np
@@ -20,6 +22,24 @@ from biteband_sim.errors import ConfigError, PlanningError
 LARGE_JOINT_MAX_SPEED_RAD_S = np.deg2rad(36.0)
 SMALL_JOINT_MAX_SPEED_RAD_S = np.deg2rad(48.0)
 SOLVER = "daqp"
+# What qpsolvers passes daqp for "no lower bound".
+_NO_LOWER_BOUND = -1e30
+
+
+class _FixedStepVelocityLimit(mink.VelocityLimit):
+    """mink's joint velocity limit, its (G, h) kept per time step: they depend on nothing
+    else, and rebuilding them cost a tenth of each IK iteration."""
+
+    def __init__(self, model: mujoco.MjModel, speeds_rad_s: dict[str, float]) -> None:
+        super().__init__(model, speeds_rad_s)
+        self._memo: dict[float, mink.Constraint] = {}
+
+    def compute_qp_inequalities(self, configuration: mink.Configuration,
+                                dt: float) -> mink.Constraint:
+        out = self._memo.get(dt)
+        if out is None:
+            out = self._memo[dt] = super().compute_qp_inequalities(configuration, dt)
+        return out
 
 
 @dataclass(frozen=True)
@@ -92,7 +112,8 @@ class ArmIK:
             name = model.joint(j).name
             speeds[name] = (LARGE_JOINT_MAX_SPEED_RAD_S if j < large_joints
                             else SMALL_JOINT_MAX_SPEED_RAD_S)
-        self.limits = [mink.ConfigurationLimit(model), mink.VelocityLimit(model, speeds)]
+        self.limits = [mink.ConfigurationLimit(model), _FixedStepVelocityLimit(model, speeds)]
+        self._tasks = [self.frame_task, self.posture_task]
         self.configuration.update(np.asarray(home_q_rad, dtype=float))
 
     def tool_pose(self, q_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -115,21 +136,35 @@ class ArmIK:
             np.asarray(target_pos_m, dtype=float))
         self.frame_task.set_target(target)
         n = max_iterations or self.config.max_iterations
+        tol_pos, tol_rot = self.config.position_tolerance_m, self.config.orientation_tolerance_rad
         pos_err = rot_err = np.inf
         it = 0
         for it in range(1, n + 1):
-            err = self.frame_task.compute_error(cfg)
-            pos_err, rot_err = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
-            if pos_err < self.config.position_tolerance_m and rot_err < self.config.orientation_tolerance_rad:
+            pos_err, rot_err = self._errors()
+            if pos_err < tol_pos and rot_err < tol_rot:
                 return IKResult(cfg.q.copy(), pos_err, rot_err, True, it - 1)
-            try:
-                velocity = mink.solve_ik(cfg, [self.frame_task, self.posture_task], dt_s, SOLVER,
-                                         damping=self.config.damping, limits=self.limits)
-            except mink.NoSolutionFound as exc:
-                raise PlanningError(f"IK QP has no solution: {exc}") from exc
-            cfg.integrate_inplace(velocity, dt_s)
-        err = self.frame_task.compute_error(cfg)
-        pos_err, rot_err = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
-        converged = (pos_err < self.config.position_tolerance_m
-                     and rot_err < self.config.orientation_tolerance_rad)
+            cfg.integrate_inplace(self._velocity(dt_s), dt_s)
+        pos_err, rot_err = self._errors()
+        converged = pos_err < tol_pos and rot_err < tol_rot
         return IKResult(cfg.q.copy(), pos_err, rot_err, converged, it)
+
+    def _errors(self) -> tuple[float, float]:
+        """Position [m] and orientation [rad] error of the frame task (the Euclidean norms, as
+        ``np.linalg.norm`` computes them: the square root of the dot product)."""
+        err = self.frame_task.compute_error(self.configuration)
+        p, r = err[:3], err[3:]
+        return math.sqrt(float(p.dot(p))), math.sqrt(float(r.dot(r)))
+
+    def _velocity(self, dt_s: float) -> np.ndarray:
+        """One differential IK step: mink builds the QP and ``SOLVER`` solves it, called as
+        ``mink.solve_ik`` calls it through qpsolvers for an inequality-only problem, without
+        that path's per-call bookkeeping (the result is the same to the bit; tested)."""
+        problem = mink.build_ik(self.configuration, self._tasks, dt_s,
+                                damping=self.config.damping, limits=self.limits)
+        G, h = problem.G, problem.h
+        x, _, exitflag, _ = daqp.solve(problem.P, problem.q, G, h,
+                                       np.full(h.shape[0], _NO_LOWER_BOUND),
+                                       np.zeros(h.shape[0], dtype=np.intc))
+        if exitflag <= 0:
+            raise PlanningError(f"IK QP has no solution: daqp exit flag {exitflag}")
+        return x / dt_s
