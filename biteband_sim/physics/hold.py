@@ -13,7 +13,7 @@ sideways through the flesh, or turn in it (a rigid-plastic joint).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -31,9 +31,9 @@ WELD_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
 _EQUALITY = int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)
 
 
-@dataclass(frozen=True)
-class HoldCaps:
-    """What the flesh around the inserted tines can carry, in the fork frame.
+class HoldCaps(NamedTuple):
+    """What the flesh around the inserted tines can carry, in the fork frame (a named tuple:
+    one is built every physics step while a tine is inside, at a fifth of a dataclass's cost).
 
     Attributes:
         lateral_n: force across the tines (fork x-y plane) before the flesh tears [N].

@@ -30,8 +30,6 @@ MuJoCo has no puncture, so tines and food interact in two regimes:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import mujoco
 import numpy as np
 
@@ -93,15 +91,25 @@ BEARING_COUPLE_FACTOR = 3.0
 MAX_DEPTH_M = TINE_LENGTH_M + 0.02
 
 
-@dataclass(frozen=True)
 class _Planes:
-    """Face planes of the item's convex parts in the item frame: inside iff n.p <= d for all."""
+    """Face planes of the item's convex parts in the item frame: inside iff n.p <= d for all.
 
-    normals: tuple[np.ndarray, ...]  # per part (f, 3)
-    offsets: tuple[np.ndarray, ...]  # per part (f,)
+    The parts' planes are stacked into one matrix, so that a query is one matrix-vector product
+    per point, with per-part reductions over row slices (each row's product is computed as it
+    would be for its part alone: the results are the same to the bit).
+    """
+
+    def __init__(self, normals: tuple[np.ndarray, ...], offsets: tuple[np.ndarray, ...]) -> None:
+        self.normals = normals  # per part (f, 3)
+        self.offsets = offsets  # per part (f,)
+        self._n = np.ascontiguousarray(np.vstack(normals))
+        self._d = np.concatenate(offsets)
+        self._d_tol = self._d + 1e-9
+        self._starts = np.cumsum([0] + [len(d) for d in offsets[:-1]])
 
     def contains(self, p: np.ndarray) -> bool:
-        return any(bool(np.all(n @ p <= d + 1e-9)) for n, d in zip(self.normals, self.offsets))
+        inside = self._n @ p <= self._d_tol
+        return bool(np.logical_and.reduceat(inside, self._starts).any())
 
     def clip(self, p0: np.ndarray, p1: np.ndarray) -> tuple[float, float, float]:
         """Part of the segment p0 -> p1 inside the item (Cyrus-Beck clipping).
@@ -110,24 +118,29 @@ class _Planes:
         inside any part and the summed fraction of the segment inside (parts do not overlap).
         inside_fraction is 0 when the segment misses the item.
         """
-        direction = p1 - p0
+        denom = self._n @ (p1 - p0)
+        num = self._d - self._n @ p0
+        entering = denom < -1e-12
+        leaving = denom > 1e-12
+        crossing = entering | leaving
+        ratio = np.divide(num, denom, out=np.zeros_like(num), where=crossing)
+        starts = self._starts
+        t0 = np.maximum(np.maximum.reduceat(np.where(entering, ratio, -np.inf), starts), 0.0)
+        t1 = np.minimum(np.minimum.reduceat(np.where(leaving, ratio, np.inf), starts), 1.0)
+        outside = np.logical_or.reduceat(~crossing & (num < 0.0), starts)
         first, last, total = 1.0, 0.0, 0.0
-        for n, d in zip(self.normals, self.offsets):
-            denom = n @ direction
-            num = d - n @ p0
-            t0, t1 = 0.0, 1.0
-            entering = denom < -1e-12
-            leaving = denom > 1e-12
-            parallel_out = (~entering) & (~leaving) & (num < 0.0)
-            if parallel_out.any():
-                continue
-            if entering.any():
-                t0 = max(t0, float(np.max(num[entering] / denom[entering])))
-            if leaving.any():
-                t1 = min(t1, float(np.min(num[leaving] / denom[leaving])))
-            if t1 > t0:
-                first, last, total = min(first, t0), max(last, t1), total + (t1 - t0)
+        for a, b in zip(t0[~outside].tolist(), t1[~outside].tolist()):
+            if b > a:  # in part order, as a sum of Python floats
+                first, last, total = min(first, a), max(last, b), total + (b - a)
         return first, last, total
+
+
+def _mean_of(values: list[float], indices: list[int]) -> float:
+    """Mean of ``values`` at ``indices``, summed in order (as numpy's mean of a few values)."""
+    total = 0.0
+    for i in indices:
+        total += values[i]
+    return total / len(indices)
 
 
 def _planes(item: FoodItem) -> _Planes:
@@ -159,6 +172,8 @@ class SkewerModel:
         n = collision.N_TINES
         # Tine geometry in the fork-body frame: tips and the axis (+z).
         self._tips_fork = tine_tips_in_fork_m()
+        self._tips_fork_list: list[list[float]] = self._tips_fork.tolist()
+        self._tips_x = [tip[0] for tip in self._tips_fork_list]  # along the row
         self.inserted = np.zeros(n, dtype=bool)
         self.touching = np.zeros(n, dtype=bool)
         self.ever_touched = np.zeros(n, dtype=bool)
@@ -175,6 +190,7 @@ class SkewerModel:
         self._any_touching = False
         self._n_inserted = 0
         self._ghost = np.zeros(n, dtype=bool)  # released, collision not yet restored
+        self._any_ghost = False  # self._ghost.any(), kept as a flag: read every step
         self._push_n = np.zeros(n)  # low-passed axial push on each touching tip [N]
         self._push_gain = min(1.0, float(model.opt.timestep) / SKIN_RESPONSE_TIME_S)
         self._any_push = False
@@ -198,8 +214,10 @@ class SkewerModel:
             tine_index[gid] = tine
         is_food = np.zeros(model.ngeom, dtype=bool)
         is_food[self._food_geoms] = True
-        self._pair_tine = np.where(is_food[:, None], tine_index[None, :],
-                                   np.where(is_food[None, :], tine_index[:, None], -1))
+        # Nested Python lists: a contact scan of a few contacts reads them faster than numpy.
+        self._pair_tine: list[list[int]] = np.where(
+            is_food[:, None], tine_index[None, :],
+            np.where(is_food[None, :], tine_index[:, None], -1)).tolist()
 
     # -- queries -----------------------------------------------------------------------------
     @property
@@ -239,10 +257,10 @@ class SkewerModel:
             if self._any_touching:
                 self.touching[:] = False
                 self._any_touching = False
-            if self._ghost.any():
+            if self._any_ghost:
                 self._restore_clear_ghosts(data, far=True)
             return
-        if self._ghost.any():
+        if self._any_ghost:
             self._restore_clear_ghosts(data, far=False)
         self._detect_punctures(data)
         if self._n_inserted:
@@ -269,16 +287,17 @@ class SkewerModel:
         offset that the excess carries (the constraint force is proportional to its offset), so
         the load falls back to the cap while the tines slide, tear or turn."""
         force, torque_origin = self._weld.wrench_on_item(data)
-        tines = [t for t in range(collision.N_TINES) if self.inserted[t]]
-        caps = self._caps(tines)
-        torque = self._moment_at_channels(data, tines, force, torque_origin)
+        tines = [t for t, inside in enumerate(self.inserted.tolist()) if inside]
+        inside_m = self.inside_m.tolist()
+        caps = self._caps(tines, inside_m)
+        torque = self._moment_at_channels(data, tines, inside_m, force, torque_origin)
         lateral = float(np.hypot(force[0], force[1]))
         axial = float(force[2])
         # The flesh presses on the tines with the lateral load and with the bearing couple that
         # carries the moment about the row (pins turning in flesh, ``BEARING_COUPLE_FACTOR``):
         # both make Coulomb friction along the tines.
         couple = BEARING_COUPLE_FACTOR * min(abs(float(torque[0])), caps.torque_n_m[0]) \
-            / max(self._mean_inside_m(tines), TINE_THICKNESS_M)
+            / max(_mean_of(inside_m, tines), TINE_THICKNESS_M)
         cap_axial = (caps.axial_in_n if axial > 0.0 else caps.axial_out_n) \
             + caps.friction * (min(lateral, caps.lateral_n) + couple)
         keep_across = keep_along = 1.0
@@ -296,14 +315,8 @@ class SkewerModel:
             self._follow_tines(data)
         self._check_split(axial, float(force[1]))
 
-    def _mean_inside_m(self, tines: list[int]) -> float:
-        total = 0.0
-        for t in tines:
-            total += float(self.inside_m[t])
-        return total / len(tines)
-
-    def _moment_at_channels(self, data: mujoco.MjData, tines: list[int], force: np.ndarray,
-                            torque_origin: np.ndarray) -> np.ndarray:
+    def _moment_at_channels(self, data: mujoco.MjData, tines: list[int], inside_m: list[float],
+                            force: np.ndarray, torque_origin: np.ndarray) -> np.ndarray:
         """The weld's moment on the item taken about the middle of the inserted channels
         (fork frame): the flesh around the tines carries it, not the item's origin where the
         weld acts, so an item pierced off its centre of mass pries at the tines with its
@@ -315,11 +328,12 @@ class SkewerModel:
         R_fork = data.xmat[self._fork].reshape(3, 3)
         ox, oy, oz = (R_fork.T @ (data.xpos[self._food] - data.xpos[self._fork])).tolist()
         mx = my = mz = 0.0
+        depth_m = self.depth_m.tolist()
         for t in tines:
-            tx, ty, tz = self._tips_fork[t].tolist()
+            tx, ty, tz = self._tips_fork_list[t]
             mx += tx
             my += ty
-            mz += tz - (float(self.depth_m[t]) - 0.5 * float(self.inside_m[t]))
+            mz += tz - (depth_m[t] - 0.5 * inside_m[t])
         n = len(tines)
         lx, ly, lz = ox - mx / n, oy - my / n, oz - mz / n
         fx, fy, fz = force.tolist()
@@ -337,7 +351,7 @@ class SkewerModel:
         if opening > self._split_force_n:
             self._split()
 
-    def _caps(self, tines: list[int]) -> HoldCaps:
+    def _caps(self, tines: list[int], inside_m: list[float]) -> HoldCaps:
         """What the flesh around the inserted lengths carries (see ``physics/hold.py``).
 
         Plain arithmetic over the (at most four) inserted tines: this runs every physics step.
@@ -351,20 +365,22 @@ class SkewerModel:
         # A punctured skin clamps the shank: Coulomb friction of its ring, whose force is
         # bounded by the skin's tear strength.
         ring = mat.friction_steel * mat.skin_tear_force_n * scale
-        centre = sum(float(self._tips_fork[t, 0]) for t in tines) / len(tines)
+        tips = self._tips_fork_list
+        tip_in = self._tip_in.tolist()
+        centre = _mean_of(self._tips_x, tines)
         lateral = grip_total = bend = tilt_y = spin = 0.0
         tips_in = 0
         for t in tines:
-            length = float(self.inside_m[t])
+            length = inside_m[t]
             bearing = (mat.tear_n_per_m * length + mat.skin_tear_force_n) * scale
             grip = grip_per_m * length + ring
-            lever = abs(float(self._tips_fork[t, 0]) - centre)  # along the row (x)
+            lever = abs(tips[t][0] - centre)  # along the row (x)
             lateral += bearing
             grip_total += grip
             bend += bearing * length / 4.0  # bearing load along a pin turning in flesh
             tilt_y += grip * lever
             spin += bearing * lever
-            tips_in += int(self._tip_in[t])
+            tips_in += tip_in[t]
         return HoldCaps(
             lateral_n=lateral,
             axial_in_n=grip_total + mat.cutting_force_n * tips_in,
@@ -389,13 +405,14 @@ class SkewerModel:
             self.touching[:] = False
             self._any_touching = False
         ncon = data.ncon
-        hits = np.empty(0, dtype=np.int64)
+        hits: list[tuple[int, int]] = []
         if ncon:
-            geom = data.contact.geom[:ncon]
-            g1, g2 = geom[:, 0], geom[:, 1]
-            tine_of = self._pair_tine[g1, g2]
-            hits = np.flatnonzero(tine_of >= 0)
-        if hits.size == 0:
+            table = self._pair_tine
+            for k, (g1, g2) in enumerate(data.contact.geom[:ncon].tolist()):
+                tine = table[g1][g2]
+                if tine >= 0:
+                    hits.append((k, tine))
+        if not hits:
             if self._any_push:
                 self._push_n[:] = 0.0
                 self._any_push = False
@@ -404,13 +421,12 @@ class SkewerModel:
         axis_world = R_fork[:, 2]
         axial = np.zeros(collision.N_TINES)
         frames = data.contact.frame
-        for k in hits:
-            tine = int(tine_of[k])
+        for k, tine in hits:
             if self.inserted[tine]:
                 continue
             self.touching[tine] = True
             self._any_touching = True
-            mujoco.mj_contactForce(self.model, data, int(k), self._force_buf)
+            mujoco.mj_contactForce(self.model, data, k, self._force_buf)
             f_world = frames[k].reshape(3, 3).T @ self._force_buf[:3]
             axial[tine] += float(f_world @ axis_world)  # net, signed: contacts may oppose
         self.ever_touched |= self.touching
@@ -438,20 +454,25 @@ class SkewerModel:
     def _shared_push(self, data: mujoco.MjData, axial: np.ndarray) -> np.ndarray:
         """Per-tine push with the touching tines' total shared among every tine pressing the
         flesh: those touching and those whose tips lie within INDENT_AT_PUNCTURE_M of it."""
-        total = float(np.abs(axial[self.touching]).sum())
-        candidates = np.flatnonzero(~(self.touching | self.inserted))
-        if candidates.size == 0:
-            return np.where(self.touching, total / max(int(self.touching.sum()), 1), 0.0)
-        pressing = self.touching.copy()
-        R_fork = data.xmat[self._fork].reshape(3, 3)
-        R_food = data.xmat[self._food].reshape(3, 3)
-        w_item = R_food.T @ R_fork[:, 2]
-        tips = data.xpos[self._fork] + self._tips_fork @ R_fork.T
-        for tine in candidates:
-            tip = R_food.T @ (tips[tine] - data.xpos[self._food])
-            if self._planes.clip(tip, tip + INDENT_AT_PUNCTURE_M * w_item)[2] > 0.0:
-                pressing[tine] = True
-        return np.where(self.touching, total / max(int(pressing.sum()), 1), 0.0)
+        touching = self.touching.tolist()
+        inserted = self.inserted.tolist()
+        total = 0.0  # summed in tine order, as numpy sums four values
+        for tine in range(collision.N_TINES):
+            if touching[tine]:
+                total += abs(float(axial[tine]))
+        n_pressing = sum(touching)
+        candidates = [t for t in range(collision.N_TINES) if not (touching[t] or inserted[t])]
+        if candidates:
+            R_fork = data.xmat[self._fork].reshape(3, 3)
+            R_food = data.xmat[self._food].reshape(3, 3)
+            w_item = R_food.T @ R_fork[:, 2]
+            tips = data.xpos[self._fork] + self._tips_fork @ R_fork.T
+            for tine in candidates:
+                tip = R_food.T @ (tips[tine] - data.xpos[self._food])
+                if self._planes.clip(tip, tip + INDENT_AT_PUNCTURE_M * w_item)[2] > 0.0:
+                    n_pressing += 1
+        share = total / max(n_pressing, 1)
+        return np.where(self.touching, share, 0.0)
 
     def _pierce(self, data: mujoco.MjData, tine: int, R_food: np.ndarray, food_pos: np.ndarray,
                 axis_world: np.ndarray, tip_world: np.ndarray, row_world: np.ndarray) -> None:
@@ -490,6 +511,7 @@ class SkewerModel:
         self.depth_m[tine] = 0.0
         self.inside_m[tine] = 0.0
         self._ghost[tine] = True
+        self._any_ghost = True
         if self._n_inserted == 0:
             self._weld.release(data)
 
@@ -513,6 +535,7 @@ class SkewerModel:
         for tine in clear:
             self._ghost[tine] = False
             self._set_collision(int(tine), enabled=True)
+        self._any_ghost = bool(self._ghost.any())
 
     def _set_collision(self, tine: int, enabled: bool) -> None:
         bit = collision.TINE_BITS[tine]

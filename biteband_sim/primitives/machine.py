@@ -260,8 +260,9 @@ def _vec3(value: object) -> tuple[np.ndarray | None, str | None]:
         return None, f"not numeric: {value!r}"
     if a.shape != (3,):
         return None, f"shape {a.shape}, valid: (3,)"
-    if not np.isfinite(a).all():
-        return None, f"not finite: {a.tolist()}"
+    x, y, z = a.tolist()
+    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+        return None, f"not finite: {[x, y, z]}"
     return a, None
 
 

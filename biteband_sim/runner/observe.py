@@ -34,8 +34,7 @@ class SceneObserver:
         ncon = data.ncon
         if ncon == 0:
             return False
-        geom = data.contact.geom[:ncon]
-        for g1, g2 in geom:
+        for g1, g2 in data.contact.geom[:ncon].tolist():
             if (g1 in self._food_geoms and g2 in self._support_geoms) or (
                     g2 in self._food_geoms and g1 in self._support_geoms):
                 return True

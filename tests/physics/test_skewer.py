@@ -205,5 +205,48 @@ def test_the_moment_about_the_channels_is_the_weld_torque_plus_the_lever_of_its_
         mids = skewer._tips_fork[tines].copy()
         mids[:, 2] -= skewer.depth_m[tines] - 0.5 * skewer.inside_m[tines]
         expected = torque + np.cross(origin - mids.mean(axis=0), force)
-        got = skewer._moment_at_channels(data, tines, force, torque)
+        got = skewer._moment_at_channels(data, tines, skewer.inside_m.tolist(), force, torque)
         np.testing.assert_array_equal(got, expected)
+
+
+def _per_part_clip(planes, p0, p1):
+    """Cyrus-Beck clipping part by part (the reference the stacked planes must reproduce)."""
+    direction = p1 - p0
+    first, last, total = 1.0, 0.0, 0.0
+    for n, d in zip(planes.normals, planes.offsets):
+        denom, num = n @ direction, d - n @ p0
+        entering, leaving = denom < -1e-12, denom > 1e-12
+        if (~entering & ~leaving & (num < 0.0)).any():
+            continue
+        t0 = max(0.0, float(np.max(num[entering] / denom[entering]))) if entering.any() else 0.0
+        t1 = min(1.0, float(np.min(num[leaving] / denom[leaving]))) if leaving.any() else 1.0
+        if t1 > t0:
+            first, last, total = min(first, t0), max(last, t1), total + (t1 - t0)
+    return first, last, total
+
+
+def test_the_stacked_face_planes_clip_and_contain_exactly_as_part_by_part():
+    from types import SimpleNamespace
+
+    from biteband_sim.foods.base import ConvexPart, box_part
+    from biteband_sim.physics.skewer import _planes
+
+    rng = np.random.default_rng(3)
+    parts = []
+    for k in range(5):  # five boxes side by side along x, each turned about z
+        box = box_part((0.01, 0.012 + 0.002 * k, 0.008))
+        c, s = np.cos(0.3 * k), np.sin(0.3 * k)
+        R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        parts.append(ConvexPart(box.vertices_m @ R.T + [0.011 * k, 0.0, 0.0], box.faces))
+    planes = _planes(SimpleNamespace(parts=parts))
+    hits = 0
+    for i in range(3000):
+        p0 = rng.uniform([-0.01, -0.01, -0.006], [0.055, 0.01, 0.006])
+        p1 = p0 + (np.array([0.0, 0.0, 0.003]) if i % 10 == 0 else rng.normal(0.0, 0.01, 3))
+        expected = _per_part_clip(planes, p0, p1)
+        assert planes.clip(p0, p1) == expected
+        inside = any(bool(np.all(n @ p0 <= d + 1e-9))
+                     for n, d in zip(planes.normals, planes.offsets))
+        assert planes.contains(p0) == inside
+        hits += expected[2] > 0.0
+    assert 300 < hits < 2700  # both cases are exercised
