@@ -38,6 +38,12 @@ def _gl_context(width_px: int, height_px: int) -> object:
     return ctx
 
 
+def scene_capacity(model: mujoco.MjModel) -> int:
+    """Geoms an ``MjvScene`` of ``model`` must hold: each model geom once (the perception
+    options draw no decor, contacts or frames), with room to spare."""
+    return 2 * model.ngeom + 64
+
+
 @dataclass(frozen=True)
 class RGBDFrame:
     """One rendered wrist frame (row 0 at the top of the image).
@@ -86,7 +92,9 @@ class WristRGBDRenderer:
         self._seg_w = self._width // self._seg_down
         self._seg_h = self._height // self._seg_down
         _gl_context(self._width, self._height)
-        self._scene = mujoco.MjvScene(model, maxgeom=2000)
+        # Room for every model geom plus decor, with a margin: a scene is allocated per model,
+        # and 2000 slots took a third of the renderer's construction.
+        self._scene = mujoco.MjvScene(model, maxgeom=scene_capacity(model))
         self._option = mujoco.MjvOption()
         self._cam = mujoco.MjvCamera()
         self._cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
