@@ -5,15 +5,13 @@ fork. MuJoCo solves it implicitly, together with the contacts, so the hold needs
 spring whose stiffness the item's small mass would bound, and its force reaches the F/T sensor
 like any other force on the fork. After every step the weld's wrench on the item is read back
 from the constraint forces, in the fork frame, for the skewer model to compare with what the
-flesh can carry (``HoldCaps``): past a cap, the weld's rest pose moves (``give_way``) or
+flesh can carry (``physics/hold_kernel.py``): past a cap, the weld's rest pose moves (``give_way``) or
 turns (``turn_to``) toward the item's actual pose by the share of its elastic offset that the
 excess carries, so the load falls back to the cap: the tines slide along their axis, tear
 sideways through the flesh, or turn in it (a rigid-plastic joint).
 """
 
 from __future__ import annotations
-
-from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -29,26 +27,6 @@ import numpy as np
 WELD_SOLREF = (-2500.0, -10.0)
 WELD_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
 _EQUALITY = int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)
-
-
-class HoldCaps(NamedTuple):
-    """What the flesh around the inserted tines can carry, in the fork frame (a named tuple:
-    one is built every physics step while a tine is inside, at a fifth of a dataclass's cost).
-
-    Attributes:
-        lateral_n: force across the tines (fork x-y plane) before the flesh tears [N].
-        axial_in_n: force along the tines driving them deeper before they slide in [N].
-        axial_out_n: force along the tines pulling them out before they slide out [N]
-            (excluding the Coulomb friction of the lateral load).
-        friction: Coulomb coefficient of flesh on steel for the lateral load's share [-].
-        torque_n_m: (about x, about y, about z) torques before the tines turn in the flesh [N m].
-    """
-
-    lateral_n: float
-    axial_in_n: float
-    axial_out_n: float
-    friction: float
-    torque_n_m: tuple[float, float, float]
 
 
 class WeldHold:
@@ -155,4 +133,4 @@ class WeldHold:
         return pos, quat
 
 
-__all__ = ["WELD_SOLIMP", "WELD_SOLREF", "HoldCaps", "WeldHold"]
+__all__ = ["WELD_SOLIMP", "WELD_SOLREF", "WeldHold"]

@@ -34,7 +34,9 @@ import mujoco
 import numpy as np
 
 from biteband_sim.foods.base import FoodItem
-from biteband_sim.physics.hold import HoldCaps, WeldHold
+from biteband_sim.physics.hold import WeldHold
+from biteband_sim.physics.hold_kernel import (
+    KEEP_ACROSS, KEEP_ALONG, N_OUT, TEARS, TORQUE, TORQUE_CAPS, hold_load)
 from biteband_sim.physics.skewer_kernel import RELEASED, channel_geometry
 from biteband_sim.scene import collision
 from biteband_sim.scene.compose import SKEWER_WELD, SceneNames
@@ -135,14 +137,6 @@ class _Planes:
         return first, last, total
 
 
-def _mean_of(values: list[float], indices: list[int]) -> float:
-    """Mean of ``values`` at ``indices``, summed in order (as numpy's mean of a few values)."""
-    total = 0.0
-    for i in indices:
-        total += values[i]
-    return total / len(indices)
-
-
 def _planes(item: FoodItem) -> _Planes:
     normals, offsets = [], []
     for part in item.parts:
@@ -172,8 +166,6 @@ class SkewerModel:
         n = collision.N_TINES
         # Tine geometry in the fork-body frame: tips and the axis (+z).
         self._tips_fork = tine_tips_in_fork_m()
-        self._tips_fork_list: list[list[float]] = self._tips_fork.tolist()
-        self._tips_x = [tip[0] for tip in self._tips_fork_list]  # along the row
         self.inserted = np.zeros(n, dtype=bool)
         self.touching = np.zeros(n, dtype=bool)
         self.ever_touched = np.zeros(n, dtype=bool)
@@ -198,6 +190,7 @@ class SkewerModel:
         self._item = item
         self.split = False  # the item has split along the tine row (brittle fracture)
         self._hold_scale = 1.0
+        self._hold_out = np.zeros(N_OUT)  # hold_load's result, reused every step
         self._split_force_n: float | None = None
         self._status = np.zeros(n, dtype=np.int64)
         n_parts = len(self._planes.normals)
@@ -287,59 +280,33 @@ class SkewerModel:
         offset that the excess carries (the constraint force is proportional to its offset), so
         the load falls back to the cap while the tines slide, tear or turn."""
         force, torque_origin = self._weld.wrench_on_item(data)
-        tines = [t for t, inside in enumerate(self.inserted.tolist()) if inside]
-        inside_m = self.inside_m.tolist()
-        caps = self._caps(tines, inside_m)
-        torque = self._moment_at_channels(data, tines, inside_m, force, torque_origin)
+        R_fork = data.xmat[self._fork].reshape(3, 3)
+        origin = R_fork.T @ (data.xpos[self._food] - data.xpos[self._fork])
         lateral = float(np.hypot(force[0], force[1]))
         axial = float(force[2])
-        # The flesh presses on the tines with the lateral load and with the bearing couple that
-        # carries the moment about the row (pins turning in flesh, ``BEARING_COUPLE_FACTOR``):
-        # both make Coulomb friction along the tines.
-        couple = BEARING_COUPLE_FACTOR * min(abs(float(torque[0])), caps.torque_n_m[0]) \
-            / max(_mean_of(inside_m, tines), TINE_THICKNESS_M)
-        cap_axial = (caps.axial_in_n if axial > 0.0 else caps.axial_out_n) \
-            + caps.friction * (min(lateral, caps.lateral_n) + couple)
-        keep_across = keep_along = 1.0
-        if lateral > caps.lateral_n:
-            keep_across = caps.lateral_n / lateral  # tearing across the tines
+        mat, scale = self.material, self._hold_scale
+        # A tine that has torn sideways through more than its own width lies in a slot that the
+        # flesh no longer closes on: its grip falls to the residual of loose flesh. A punctured
+        # skin clamps the shank: Coulomb friction of its ring, bounded by its tear strength.
+        torn = min(1.0, self.slot_m / SLOT_OPEN_M)
+        grip_per_m = mat.grip_n_per_m * scale * (1.0 - (1.0 - SLOT_GRIP_FRACTION) * torn)
+        ring = mat.friction_steel * mat.skin_tear_force_n * scale
+        out = self._hold_out
+        hold_load(self.inserted, self.inside_m, self.depth_m, self._tip_in, self._tips_fork,
+                  origin, force, torque_origin, lateral, grip_per_m, ring, mat.tear_n_per_m,
+                  mat.skin_tear_force_n, scale, mat.cutting_force_n, mat.friction_steel,
+                  TINE_THICKNESS_M, BEARING_COUPLE_FACTOR, out)
+        keep_across, keep_along = float(out[KEEP_ACROSS]), float(out[KEEP_ALONG])
+        if out[TEARS]:
             self.tear_events += 1
-        if abs(axial) > cap_axial:
-            keep_along = cap_axial / abs(axial)  # sliding along them
         if keep_across < 1.0 or keep_along < 1.0:
             move = self._weld.give_way(data, np.array((keep_across, keep_across, keep_along)))
             if keep_across < 1.0:
                 self.slot_m += float(np.hypot(move[0], move[1]))
                 self._follow_tines(data)
-        if self._weld.turn_to(data, torque, caps.torque_n_m):
+        if self._weld.turn_to(data, out[TORQUE], tuple(out[TORQUE_CAPS].tolist())):
             self._follow_tines(data)
         self._check_split(axial, float(force[1]))
-
-    def _moment_at_channels(self, data: mujoco.MjData, tines: list[int], inside_m: list[float],
-                            force: np.ndarray, torque_origin: np.ndarray) -> np.ndarray:
-        """The weld's moment on the item taken about the middle of the inserted channels
-        (fork frame): the flesh around the tines carries it, not the item's origin where the
-        weld acts, so an item pierced off its centre of mass pries at the tines with its
-        weight's lever arm.
-
-        Plain arithmetic over the (at most four) inserted tines, in the order numpy's mean and
-        cross would use (so the results are the same to the bit): this runs every step.
-        """
-        R_fork = data.xmat[self._fork].reshape(3, 3)
-        ox, oy, oz = (R_fork.T @ (data.xpos[self._food] - data.xpos[self._fork])).tolist()
-        mx = my = mz = 0.0
-        depth_m = self.depth_m.tolist()
-        for t in tines:
-            tx, ty, tz = self._tips_fork_list[t]
-            mx += tx
-            my += ty
-            mz += tz - (depth_m[t] - 0.5 * inside_m[t])
-        n = len(tines)
-        lx, ly, lz = ox - mx / n, oy - my / n, oz - mz / n
-        fx, fy, fz = force.tolist()
-        tx0, ty0, tz0 = torque_origin.tolist()
-        return np.array((tx0 + (ly * fz - lz * fy), ty0 + (lz * fx - lx * fz),
-                         tz0 + (lx * fy - ly * fx)))
 
     def _check_split(self, axial_n: float, across_row_n: float) -> None:
         """Brittle items: the tapered tips driven in wedge the item open across the row plane."""
@@ -350,44 +317,6 @@ class SkewerModel:
         opening = push / (2.0 * (WEDGE_TAN + self.material.friction_steel)) + abs(across_row_n)
         if opening > self._split_force_n:
             self._split()
-
-    def _caps(self, tines: list[int], inside_m: list[float]) -> HoldCaps:
-        """What the flesh around the inserted lengths carries (see ``physics/hold.py``).
-
-        Plain arithmetic over the (at most four) inserted tines: this runs every physics step.
-        """
-        mat = self.material
-        scale = self._hold_scale
-        # A tine that has torn sideways through more than its own width lies in a slot that the
-        # flesh no longer closes on: its grip falls to the residual of loose flesh.
-        torn = min(1.0, self.slot_m / SLOT_OPEN_M)
-        grip_per_m = mat.grip_n_per_m * scale * (1.0 - (1.0 - SLOT_GRIP_FRACTION) * torn)
-        # A punctured skin clamps the shank: Coulomb friction of its ring, whose force is
-        # bounded by the skin's tear strength.
-        ring = mat.friction_steel * mat.skin_tear_force_n * scale
-        tips = self._tips_fork_list
-        tip_in = self._tip_in.tolist()
-        centre = _mean_of(self._tips_x, tines)
-        lateral = grip_total = bend = tilt_y = spin = 0.0
-        tips_in = 0
-        for t in tines:
-            length = inside_m[t]
-            bearing = (mat.tear_n_per_m * length + mat.skin_tear_force_n) * scale
-            grip = grip_per_m * length + ring
-            lever = abs(tips[t][0] - centre)  # along the row (x)
-            lateral += bearing
-            grip_total += grip
-            bend += bearing * length / 4.0  # bearing load along a pin turning in flesh
-            tilt_y += grip * lever
-            spin += bearing * lever
-            tips_in += tip_in[t]
-        return HoldCaps(
-            lateral_n=lateral,
-            axial_in_n=grip_total + mat.cutting_force_n * tips_in,
-            axial_out_n=grip_total,
-            friction=mat.friction_steel,
-            torque_n_m=(bend, bend + tilt_y, spin),
-        )
 
     def _follow_tines(self, data: mujoco.MjData) -> None:
         """After the flesh gave way sideways or turned, the channels run where the tines are."""

@@ -9,6 +9,7 @@ from biteband_sim.actions import parse_action
 from biteband_sim.foods.apple import APPLE_MATERIAL, Apple
 from biteband_sim.foods.base import FoodItem
 from biteband_sim.perception.config import PerceptionConfig
+from biteband_sim.physics.hold_kernel import N_OUT, TORQUE, hold_load
 from biteband_sim.primitives.types import Outcome
 from biteband_sim.runner.simulator import AttemptConfig, Simulator
 
@@ -205,8 +206,11 @@ def test_the_moment_about_the_channels_is_the_weld_torque_plus_the_lever_of_its_
         mids = skewer._tips_fork[tines].copy()
         mids[:, 2] -= skewer.depth_m[tines] - 0.5 * skewer.inside_m[tines]
         expected = torque + np.cross(origin - mids.mean(axis=0), force)
-        got = skewer._moment_at_channels(data, tines, skewer.inside_m.tolist(), force, torque)
-        np.testing.assert_array_equal(got, expected)
+        out = np.zeros(N_OUT)
+        hold_load(skewer.inserted, skewer.inside_m, skewer.depth_m, skewer._tip_in,
+                  skewer._tips_fork, origin, force, torque, float(np.hypot(force[0], force[1])),
+                  1.0, 0.0, 100.0, 0.0, 1.0, 0.5, 0.25, 0.0015, 3.0, out)
+        np.testing.assert_array_equal(out[TORQUE], expected)
 
 
 def _per_part_clip(planes, p0, p1):
