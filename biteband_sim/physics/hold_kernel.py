@@ -94,13 +94,17 @@ def hold_load(
             spin += bearing * lever
             tips_cutting += tip_in[t]
     axial_in = grip_total + cutting_n * tips_cutting
-    # The moment about the channels: the weld's torque plus the lever of its force.
+    # The moment about the middle of the channels: the weld's torque plus the lever of its force
+    # from there to the item's origin, where the weld acts. The flesh around the tines carries
+    # it, so an item pierced off its centre of mass pries at the tines with its weight's lever.
     lx, ly, lz = origin_fork[0] - mx / n, origin_fork[1] - my / n, origin_fork[2] - mz / n
     fx, fy, fz = force[0], force[1], force[2]
     tx = torque_origin[0] + (ly * fz - lz * fy)
     ty = torque_origin[1] + (lz * fx - lx * fz)
     tz = torque_origin[2] + (lx * fy - ly * fx)
-    # The lateral load and the bearing couple press the flesh on the steel: friction along it.
+    # The flesh presses on the tines with the lateral load and with the bearing couple that
+    # carries the moment about the row (pins turning in flesh): both add Coulomb friction
+    # along the tines.
     couple = couple_factor * _first_min(abs(tx), bend) / _first_max(mean_inside, min_lever_m)
     axial = fz
     cap_axial = (axial_in if axial > 0.0 else grip_total) \
