@@ -144,8 +144,8 @@ def run_study(dataset: Any, config: StudyConfig, log: Any = print) -> dict[str, 
                        "train": config.train.to_dict(), "seed": config.seed,
                        "other_foods_order": order,
                        "estimator": "doubly robust success of the network's greedy strategy "
-                                    "(herding imputation from the scored food's own attempts; a strategy "
-                                    "never logged on it takes the training foods' mean)"},
+                                    "(herding imputation from the scored food's own attempts; a "
+                                    "strategy never logged on it takes the training foods' mean)"},
             "fig2": fig2, "fig3_by_foods": by_foods, "fig3_by_attempts": by_attempts,
             "runs": runs}
 

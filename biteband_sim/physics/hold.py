@@ -5,10 +5,10 @@ fork. MuJoCo solves it implicitly, together with the contacts, so the hold needs
 spring whose stiffness the item's small mass would bound, and its force reaches the F/T sensor
 like any other force on the fork. After every step the weld's wrench on the item is read back
 from the constraint forces, in the fork frame, for the skewer model to compare with what the
-flesh can carry (``physics/hold_kernel.py``): past a cap, the weld's rest pose moves (``give_way``) or
-turns (``turn_to``) toward the item's actual pose by the share of its elastic offset that the
-excess carries, so the load falls back to the cap: the tines slide along their axis, tear
-sideways through the flesh, or turn in it (a rigid-plastic joint).
+flesh can carry (``physics/hold_kernel.py``): past a cap, the weld's rest pose moves
+(``give_way``) or turns (``turn_to``) toward the item's actual pose by the share of its elastic
+offset that the excess carries, so the load falls back to the cap: the tines slide along their
+axis, tear sideways through the flesh, or turn in it (a rigid-plastic joint).
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from biteband_sim.physics.hold_kernel import (
-    KEEP_ACROSS, KEEP_ALONG, N_OUT, TEARS, TORQUE, TORQUE_CAPS, hold_load)
+    KEEP_ACROSS, KEEP_ALONG, N_OUT, TEARS, TORQUE_CAPS, hold_load)
 
 # Tine tips in the fork frame: a row of four along x, 6.5 mm apart.
 TIPS = np.array([[-0.00975, 0.0, 0.03], [-0.00325, 0.0, 0.03], [0.00325, 0.0, 0.03],
