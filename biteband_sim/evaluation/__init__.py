@@ -1,1 +1,1 @@
-"""Studies that run many simulated attempts: success tables, stress tests."""
+"""Studies that run many simulated attempts: success tables, stress tests, contact probes."""
