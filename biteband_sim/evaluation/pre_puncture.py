@@ -49,18 +49,14 @@ class PrePuncture:
     outcome: str
     reason: str
 
-    def to_json_dict(self) -> dict[str, object]:
-        return dict(self.__dict__)
-
 
 class PrePunctureProbe:
     """Attach to ``sim`` (before its attempt) to record its tine and support contacts at every
     physics step from the first touch to the first puncture."""
 
     def __init__(self, sim: Simulator) -> None:
-        self._sim = sim
+        self._model = m = sim.model
         self._skewer = sim.skewer
-        m = sim.model
         self._food = m.body(sim.scene.names.food_body).id
         self._tine_geoms = {m.geom(g).id for tine in sim.scene.names.tine_geoms for g in tine}
         self._buf = np.empty(6)
@@ -92,7 +88,7 @@ class PrePunctureProbe:
         assert self._xy0 is not None
         travel = float(np.hypot(*(d.xpos[self._food][:2] - self._xy0)))
         self.item_travel_m = max(self.item_travel_m, travel)
-        m = self._sim.model
+        m = self._model
         tine = np.zeros(3)
         tangential, friction_limit = 0.0, 0.0
         for k in range(d.ncon):
@@ -123,12 +119,9 @@ class PrePunctureProbe:
             self.t_puncture_s = float(d.time)
 
     def result(self, record: AttemptRecord, tilt_rad: float) -> PrePuncture:
-        touched = self.t_touch_s is not None
-        pierced = self.t_puncture_s is not None
-        ms = (1000.0 * (self.t_puncture_s - self.t_touch_s)
-              if touched and pierced and self.t_touch_s is not None
-              and self.t_puncture_s is not None else None)
-        return PrePuncture(touched, pierced, ms, 1000.0 * self.item_travel_m,
+        t0, t1 = self.t_touch_s, self.t_puncture_s  # a puncture is sampled as a touch too
+        ms = 1000.0 * (t1 - t0) if t0 is not None and t1 is not None else None
+        return PrePuncture(t0 is not None, t1 is not None, ms, 1000.0 * self.item_travel_m,
                            self.peak_tine_force_n, self.peak_share, self.support_friction_use,
                            tilt_rad, record.outcome, record.reason)
 
