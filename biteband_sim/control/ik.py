@@ -97,7 +97,8 @@ class ArmIK:
     def __init__(self, model: mujoco.MjModel, tool_site: str, home_q_rad: np.ndarray,
                  config: IKConfig | None = None, large_joints: int = 3) -> None:
         if model.nq != model.nv:
-            raise ConfigError(f"the IK model must have only hinge joints, nq={model.nq} nv={model.nv}")
+            raise ConfigError("the IK model must have only hinge joints, "
+                              f"nq={model.nq} nv={model.nv}")
         self.config = config or IKConfig()
         self.model = model
         self.configuration = mink.Configuration(model)
