@@ -113,7 +113,8 @@ def fisher_exact_p(successes_1: int, n_1: int, successes_2: int, n_2: int) -> fl
     lo, hi = max(0, total - n_2), min(total, n_1)
     observed = log_p(successes_1)
     cutoff = observed + math.log1p(1e-7)
-    p = sum(math.exp(log_p(k)) for k in range(lo, hi + 1) if log_p(k) <= cutoff)
+    logs = [log_p(k) for k in range(lo, hi + 1)]
+    p = sum(math.exp(x) for x in logs if x <= cutoff)
     return min(1.0, p)
 
 
