@@ -154,6 +154,12 @@ def _base() -> _Base:
         # The JACO's zero posture reaches along its base's -x; turn the base to face the plate.
         root.worldbody.attach(arm.mjcf_root).euler = (0.0, 0.0, np.pi)
         spec = mujoco.MjSpec.from_string(root.to_xml_string(), assets=root.get_assets())
+        # dm_control's Kinova model disables MuJoCo's native convex collision (GJK/EPA) in
+        # favour of libccd's MPR, and attaching the arm carries that flag into the scene. MPR
+        # returns *a* penetration, not the smallest: a thin leaf part landing on the plate was
+        # given a 36 mm deep, nearly horizontal contact and thrown off at 60 m/s. GJK/EPA gives
+        # the minimal penetration (docs/physics.md, "Known limits").
+        spec.option.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_NATIVECCD)
         a, f = f"{arm.mjcf_root.model}/", f"{arm.mjcf_root.model}/{fork.mjcf_root.model}/"
         names = SceneNames(
             arm_joints=tuple(a + j for j in arm.joint_names),

@@ -1,8 +1,9 @@
 import mujoco
 import numpy as np
 
-from biteband_sim.evaluation.stress import StressConfig, _Monitor, run_stress
-from biteband_sim.runner.simulator import Simulator
+from biteband_sim.actions import parse_action
+from biteband_sim.evaluation.stress import STRESS_AIM_NOISE_M, StressConfig, _Monitor, run_stress
+from biteband_sim.runner.simulator import AttemptConfig, Simulator
 
 
 def test_a_short_stress_run_counts_no_faults_and_classifies_every_attempt():
@@ -26,3 +27,30 @@ def test_the_monitor_flags_an_item_pushed_into_the_plate_and_non_finite_state():
     mujoco.mj_kinematics(sim.model, d)
     monitor.log_step(d, np.array([np.nan, 0, 0, 0, 0, 0]), "hold")
     assert monitor.item_tunnelled and monitor.non_finite
+
+
+def test_a_thin_leaf_landing_on_the_plate_gets_a_shallow_contact_and_stays_on_it():
+    """Stress attempt 279 of ``--foods lettuce,spinach,kale --seed 0``. With libccd's MPR (the
+    Kinova model's setting) a kale part landing on edge on the plate got a 36 mm deep, nearly
+    horizontal contact and was thrown through the plate at 60 m/s."""
+    sim = Simulator("kale", 1441645165, AttemptConfig(aim_noise_m=STRESS_AIM_NOISE_M))
+    monitor = _Monitor(sim)
+    m = sim.model
+    food_geoms = {m.geom(g).id for g in sim.scene.names.food_geoms}
+    food = m.body(sim.scene.names.food_body).id
+    deepest_m, fastest_m_s = [0.0], [0.0]
+    step = sim.skewer.apply
+
+    def watched(d: mujoco.MjData) -> None:
+        step(d)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            if int(c.geom[0]) in food_geoms or int(c.geom[1]) in food_geoms:
+                deepest_m[0] = min(deepest_m[0], float(c.dist))
+        fastest_m_s[0] = max(fastest_m_s[0], float(np.linalg.norm(d.cvel[food][3:])))
+
+    sim.skewer.apply = watched
+    sim.attempt(parse_action("TA-90"), recorder=monitor)
+    assert not monitor.item_tunnelled
+    assert deepest_m[0] > -0.003, deepest_m[0]
+    assert fastest_m_s[0] < 2.0, fastest_m_s[0]
