@@ -27,6 +27,19 @@ PLATE_RIM_SLOPE_RAD = np.deg2rad(25.0)
 PLATE_RIM_SEGMENTS = 24
 PLATE_FRICTION = 0.4  # glazed ceramic; the food sets its own pair friction via its geoms
 PLATE_SURFACE_Z_M = MAT_SIZE_M[2] + PLATE_BASE_THICKNESS_M
+# Sides of the well's polygonal prism; its inscribed circle is the well's radius.
+PLATE_WELL_SIDES = 48
+
+
+def _well_prism_vertices() -> np.ndarray:
+    """Vertices (2N, 3) of the well: a regular N-gon prism from the plate's underside (z 0) to
+    its surface, whose sides touch the circle of the well's radius."""
+    n = PLATE_WELL_SIDES
+    r = PLATE_WELL_RADIUS_M / np.cos(np.pi / n)
+    phi = 2.0 * np.pi * (np.arange(n) + 0.5) / n
+    ring = np.stack([r * np.cos(phi), r * np.sin(phi)], axis=1)
+    return np.concatenate([np.column_stack([ring, np.zeros(n)]),
+                           np.column_stack([ring, np.full(n, PLATE_BASE_THICKNESS_M)])])
 
 
 @dataclass(frozen=True)
@@ -73,10 +86,12 @@ def build_environment() -> EnvironmentModel:
                        pos=(cx, cy, 0.5 * mz), material="mat", friction=(MAT_FRICTION, 0.005, 0.0001),
                        **env_masks)
     plate = root.worldbody.add("body", name="plate", pos=(cx, cy, mz))
+    # The well is a polygonal prism (a convex mesh), not a cylinder: MuJoCo's GJK/EPA, exact on
+    # polytopes, was seen to report a thin item part 93 mm deep in the flat 0.1 m x 6 mm
+    # cylinder (through its side) and throw it off the plate (docs/physics.md, leaves).
+    root.asset.add("mesh", name="plate_well", vertex=_well_prism_vertices().ravel())
     plate_geoms = [plate.add(
-        "geom", name="plate_well", type="cylinder",
-        size=(PLATE_WELL_RADIUS_M, 0.5 * PLATE_BASE_THICKNESS_M),
-        pos=(0, 0, 0.5 * PLATE_BASE_THICKNESS_M), material="ceramic",
+        "geom", name="plate_well", type="mesh", mesh="plate_well", material="ceramic",
         friction=(PLATE_FRICTION, 0.005, 0.0001), **env_masks).name]
     # The rim: flat segments tilted up by the rim slope, tangent to the well's edge.
     seg_len = 2 * np.pi * (PLATE_WELL_RADIUS_M + 0.5 * PLATE_RIM_WIDTH_M) / PLATE_RIM_SEGMENTS
