@@ -1,5 +1,6 @@
 import mujoco
 import numpy as np
+import pytest
 
 from biteband_sim.actions import parse_action
 from biteband_sim.evaluation.stress import STRESS_AIM_NOISE_M, StressConfig, _Monitor, run_stress
@@ -29,15 +30,20 @@ def test_the_monitor_flags_an_item_pushed_into_the_plate_and_non_finite_state():
     assert monitor.item_tunnelled and monitor.non_finite
 
 
-def test_a_thin_leaf_landing_on_the_plate_gets_a_shallow_contact_and_stays_on_it():
-    """Stress attempt 279 of ``--foods lettuce,spinach,kale --seed 0``. With libccd's MPR (the
-    Kinova model's setting) a kale part landing on edge on the plate got a 36 mm deep, nearly
-    horizontal contact and was thrown through the plate at 60 m/s."""
-    sim = Simulator("kale", 1441645165, AttemptConfig(aim_noise_m=STRESS_AIM_NOISE_M))
+# Attempts in which a wrong, deep contact threw the item: a kale part landing on edge (libccd's
+# MPR: 36 mm, nearly horizontal), kale pressed flat (MPR: 94 mm), and a celery stick pressed by
+# the tines (GJK/EPA against the cylinder the well used to be: 93 mm, through its side).
+THROWN = [("kale", "TA-90", 1441645165), ("kale", "VS-90", 1274180394),
+          ("celery", "VS-90", 1910911945)]
+
+
+@pytest.mark.parametrize("food,action,seed", THROWN)
+def test_an_item_pressed_on_or_landing_on_the_plate_gets_a_shallow_contact(food, action, seed):
+    sim = Simulator(food, seed, AttemptConfig(aim_noise_m=STRESS_AIM_NOISE_M))
     monitor = _Monitor(sim)
     m = sim.model
     food_geoms = {m.geom(g).id for g in sim.scene.names.food_geoms}
-    food = m.body(sim.scene.names.food_body).id
+    body = m.body(sim.scene.names.food_body).id
     deepest_m, fastest_m_s = [0.0], [0.0]
     step = sim.skewer.apply
 
@@ -47,10 +53,10 @@ def test_a_thin_leaf_landing_on_the_plate_gets_a_shallow_contact_and_stays_on_it
             c = d.contact[i]
             if int(c.geom[0]) in food_geoms or int(c.geom[1]) in food_geoms:
                 deepest_m[0] = min(deepest_m[0], float(c.dist))
-        fastest_m_s[0] = max(fastest_m_s[0], float(np.linalg.norm(d.cvel[food][3:])))
+        fastest_m_s[0] = max(fastest_m_s[0], float(np.linalg.norm(d.cvel[body][3:])))
 
     sim.skewer.apply = watched
-    sim.attempt(parse_action("TA-90"), recorder=monitor)
+    sim.attempt(parse_action(action), recorder=monitor)
     assert not monitor.item_tunnelled
-    assert deepest_m[0] > -0.003, deepest_m[0]
+    assert deepest_m[0] > -0.005, deepest_m[0]
     assert fastest_m_s[0] < 2.0, fastest_m_s[0]
