@@ -105,28 +105,35 @@ def test_a_ball_rolls_away_from_an_angled_push_but_is_pierced_by_a_vertical_one(
 
     from biteband_sim.foods.base import ConvexPart
 
-    # A grape-sized ball whose skin gives at 2 N per tine, far below either strategy's cap.
+    # A grape-sized ball whose skin gives at 2 N per tine, far below either strategy's cap. It
+    # rests on one of its faces: placed on a vertex, the polyhedron would topple and roll a few
+    # millimetres on its own before the fork arrived, and the push would not be what moved it.
     ball = trimesh.creation.icosphere(subdivisions=2, radius=0.009)
+    ball.apply_transform(trimesh.geometry.align_vectors(ball.face_normals[0], [0.0, 0.0, -1.0]))
     soft_ball = replace(APPLE_MATERIAL, puncture_force_n=2.0, rolling_friction_m=5e-5,
                         friction_plate=0.3)
     food = _Shape(ConvexPart(np.asarray(ball.vertices), np.asarray(ball.faces)), soft_ball)
+    at_rest = Simulator(food, 0, AttemptConfig(ft_noise=False, perception=GROUND_TRUTH))
+    body = at_rest.model.body(at_rest.scene.names.food_body).id
+    start = at_rest.data.xpos[body].copy()
+    at_rest._step_for(2.0)
+    assert np.linalg.norm(at_rest.data.xpos[body][:2] - start[:2]) < 1e-4
     moved, records = {}, {}
     for action in ("TA-0", "VS-0"):
         sim = Simulator(food, 0, AttemptConfig(ft_noise=False, perception=GROUND_TRUTH,
                                                   aim_noise_m=1e-4))
-        body = sim.model.body(sim.scene.names.food_body).id
         start = sim.data.xpos[body].copy()
         records[action] = sim.attempt(parse_action(action))
         moved[action] = float(np.linalg.norm(sim.data.xpos[body][:2] - start[:2]))
     # The TA line reaches the ball near its equator, 9 mm over the plate: the contact normal is
-    # nearly horizontal, so the tip cannot press the skin hard enough before the ball rolls.
-    # Its tips travel 9 mm * tan(0.4) = 3.8 mm sideways before they reach the plate, and the
-    # ball goes ahead of them.
+    # nearly horizontal, so the tip cannot press the skin hard enough before the ball rolls over
+    # its lower edge (about 1.1 mm; the polyhedron tips from face to face).
     assert records["TA-0"].tines_pierced == 0
-    assert moved["TA-0"] > 0.003
-    # Pressed from above, the ball is held against the plate and pierced.
+    assert moved["TA-0"] > 5e-4
+    # Pressed from above, the ball is held against the plate and pierced, hardly moving.
     assert records["VS-0"].tines_pierced >= 2
     assert records["VS-0"].outcome == Outcome.SUCCESS.value
+    assert moved["VS-0"] < 0.25 * moved["TA-0"]
 
 
 def test_ta_pushes_a_slice_met_across_its_width_and_carries_one_entered_along_its_length():
