@@ -11,6 +11,9 @@ the observed rates. This module puts a number on that floor for a success table'
 - over many draws this gives the distribution of the MAE a perfect simulator scores, and the
   fraction of draws at least as large as the table's MAE (a goodness-of-fit p-value: how likely
   the table's error is if the simulator were right everywhere);
+- the same draws give how many foods' best strategy a perfect simulator gets to agree, by the
+  success table's rule (the simulated best's real rate within the real best's 95 % Wilson
+  interval);
 - per cell, the two-sided Fisher exact p-value of the simulated against the real counts says
   whether that cell's difference is more than the two samples' noise.
 """
@@ -22,8 +25,10 @@ from typing import Any
 
 import numpy as np
 
+from biteband_sim.actions import ACTION_NAMES
 from biteband_sim.errors import ConfigError
 from biteband_sim.evaluation.compare import fisher_exact_p
+from biteband_sim.evaluation.proportions import wilson_interval
 
 PRIORS = {"jeffreys": 0.5, "uniform": 1.0}
 
@@ -61,6 +66,16 @@ class Floor:
     cells: tuple[RealCell, ...]
     prior: str
     draws_mae: np.ndarray
+    draws_agree: np.ndarray  # foods whose best strategy agrees, per draw
+
+    @property
+    def foods(self) -> int:
+        return len({c.food for c in self.cells})
+
+    @property
+    def observed_agree(self) -> int:
+        """Foods whose best strategy agrees in the table itself."""
+        return int(_agreeing(self.cells, np.array([[c.sim_rate for c in self.cells]]))[0])
 
     @property
     def observed_mae(self) -> float:
@@ -91,6 +106,10 @@ class Floor:
             "perfect_mae": {"mean": self.mean, "q05": self.quantile(0.05),
                             "q95": self.quantile(0.95)},
             "p_value": self.p_value,
+            "foods": self.foods,
+            "observed_best_agree": self.observed_agree,
+            "perfect_best_agree": {"mean": float(self.draws_agree.mean()),
+                                   "q05": float(np.quantile(self.draws_agree, 0.05))},
             "cells_off": [{"food": c.food, "action": c.action, "sim_rate": c.sim_rate,
                            "sim_counted": c.sim_counted, "real_rate": c.real_rate,
                            "real_trials": c.real_trials, "p_value": c.p_value}
@@ -144,7 +163,22 @@ def perfect_simulator_floor(cells: list[RealCell], draws: int = 20000, seed: int
     p = rng.beta(k + a, n - k + a, size=(draws, len(cells)))
     s = rng.binomial(m, p)
     mae = np.mean(np.abs(s / m - k / n), axis=1)
-    return Floor(tuple(cells), prior, mae)
+    return Floor(tuple(cells), prior, mae, _agreeing(cells, s / m))
+
+
+def _agreeing(cells: list[RealCell] | tuple[RealCell, ...], sim_rates: np.ndarray) -> np.ndarray:
+    """Per row of ``sim_rates`` (draws x cells), the foods whose simulated best strategy agrees
+    with the real best within the real noise, as ``SuccessTable.best_agrees`` decides it."""
+    agree = np.zeros(sim_rates.shape[0], dtype=int)
+    for food in dict.fromkeys(c.food for c in cells):
+        idx = sorted((i for i, c in enumerate(cells) if c.food == food),
+                     key=lambda i: ACTION_NAMES.index(cells[i].action))
+        real = np.array([cells[i].real_rate for i in idx])
+        best = int(np.argmax(real))  # ties: the first strategy in ACTION_NAMES order
+        low, _ = wilson_interval(real[best], cells[idx[best]].real_trials)
+        sim_best = np.argmax(sim_rates[:, idx], axis=1)
+        agree += real[sim_best] >= low
+    return agree
 
 
 def format_floor(floor: Floor, alpha: float = 0.05, goal: float = 0.12) -> str:
@@ -164,4 +198,7 @@ def format_floor(floor: Floor, alpha: float = 0.05, goal: float = 0.12) -> str:
     share = ("none" if floor.p_value == 0.0 else f"{100 * floor.p_value:.2g} %") + " of the draws"
     lines.append(f"this table: MAE {floor.observed_mae:.3f}; a perfect simulator scores at "
                  f"least that in {share}")
+    lines.append(f"best strategy agreeing: {floor.observed_agree} of {floor.foods} foods in this "
+                 f"table; a perfect simulator {floor.draws_agree.mean():.1f} on average (5 % of "
+                 f"draws at most {np.quantile(floor.draws_agree, 0.05):.0f})")
     return "\n".join(lines)

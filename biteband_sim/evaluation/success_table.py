@@ -18,6 +18,7 @@ from biteband_sim.actions import ACTION_NAMES, ACTIONS
 from biteband_sim.calibration import RealRates, load_real_rates
 from biteband_sim.errors import ConfigError
 from biteband_sim.evaluation.parallel import map_trials
+from biteband_sim.evaluation.proportions import wilson_interval
 from biteband_sim.evaluation.trials import TrialSpec, run_trial
 
 OUTCOMES = ("success", "failure", "discarded")
@@ -95,16 +96,6 @@ class SuccessTable:
             "best_agrees": agree,
             "best_agree_count": sum(1 for v in agree.values() if v),
         }
-
-
-def wilson_interval(p: float, n: int, z: float = 1.96) -> tuple[float, float]:
-    """95 % Wilson score interval of a binomial proportion ``p`` observed over ``n`` trials."""
-    if n == 0:
-        return 0.0, 1.0
-    denom = 1 + z * z / n
-    centre = (p + z * z / (2 * n)) / denom
-    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
-    return float(centre - half), float(centre + half)
 
 
 def _outcome_and_reason(spec: TrialSpec) -> tuple[str, str]:

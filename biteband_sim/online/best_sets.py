@@ -19,7 +19,7 @@ from typing import Any
 
 from biteband_sim.actions import ACTION_NAMES
 from biteband_sim.errors import InvalidChoice
-from biteband_sim.evaluation.success_table import wilson_interval
+from biteband_sim.evaluation.proportions import wilson_interval
 from biteband_sim.online.errors import ExperimentInputError
 
 FORMAT_NAME = "biteband-best-sets"

@@ -108,3 +108,15 @@ def test_script_writes_json_and_rejects_bad_input(tmp_path, capsys) -> None:
     assert _script().main([str(table), "--goal", "2"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 2 and all(line.startswith("error: ") for line in err)
+
+
+def test_best_strategy_agreement_follows_the_table_rule() -> None:
+    # apple: the real best (VS-0, 10 of 10) is clear; the table picks TA-0, whose real rate is
+    # outside VS-0's Wilson interval. banana: the table's best (TA-0) is the real best.
+    doc = _doc({("apple", "VS-0"): (0, 30, 1.0, 10), ("apple", "TA-0"): (30, 0, 0.0, 10),
+                ("banana", "VS-0"): (1, 29, 0.0, 10), ("banana", "TA-0"): (25, 5, 0.9, 10)})
+    floor = perfect_simulator_floor(table_cells(doc), 4000)
+    assert floor.foods == 2 and floor.observed_agree == 1
+    # A simulator with the real rates nearly always picks both foods' clear best strategies.
+    assert floor.draws_agree.mean() > 1.9
+    assert "1 of 2 foods" in format_floor(floor)

@@ -2,7 +2,7 @@ import json
 
 import pytest
 
-from biteband_sim.evaluation.success_table import TableConfig, run_success_table, wilson_interval
+from biteband_sim.evaluation.success_table import TableConfig, run_success_table
 from biteband_sim.evaluation.trials import TrialSpec
 
 
@@ -32,10 +32,3 @@ def test_the_json_carries_rates_counts_discards_real_rates_and_the_mae():
     assert out["real"]["apple"]["VS-90"] == pytest.approx(1.0)
     rate = out["rates"]["apple"]["VS-90"]
     assert out["mae"] == pytest.approx(abs(rate - 1.0))
-
-
-def test_the_wilson_interval_brackets_the_rate_and_narrows_with_more_trials():
-    lo10, hi10 = wilson_interval(0.5, 10)
-    lo100, hi100 = wilson_interval(0.5, 100)
-    assert lo10 < lo100 < 0.5 < hi100 < hi10
-    assert wilson_interval(1.0, 10)[1] == pytest.approx(1.0)

@@ -3,7 +3,7 @@ import json
 import pytest
 
 from biteband_sim.errors import InvalidChoice
-from biteband_sim.evaluation.success_table import wilson_interval
+from biteband_sim.evaluation.proportions import wilson_interval
 from biteband_sim.online.best_sets import DEFINITION, best_set_from_rates, load_best_sets
 from biteband_sim.online.errors import ExperimentInputError
 
