@@ -198,7 +198,8 @@ def format_floor(floor: Floor, alpha: float = 0.05, goal: float = 0.12) -> str:
     share = ("none" if floor.p_value == 0.0 else f"{100 * floor.p_value:.2g} %") + " of the draws"
     lines.append(f"this table: MAE {floor.observed_mae:.3f}; a perfect simulator scores at "
                  f"least that in {share}")
+    at_most = float(np.mean(floor.draws_agree <= floor.observed_agree))
     lines.append(f"best strategy agreeing: {floor.observed_agree} of {floor.foods} foods in this "
-                 f"table; a perfect simulator {floor.draws_agree.mean():.1f} on average (5 % of "
-                 f"draws at most {np.quantile(floor.draws_agree, 0.05):.0f})")
+                 f"table; a perfect simulator {floor.draws_agree.mean():.1f} on average, and "
+                 f"{floor.observed_agree} or fewer in {100 * at_most:.0f} % of draws")
     return "\n".join(lines)
