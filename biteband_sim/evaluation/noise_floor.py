@@ -78,6 +78,11 @@ class Floor:
         return int(_agreeing(self.cells, np.array([[c.sim_rate for c in self.cells]]))[0])
 
     @property
+    def agree_at_most_observed(self) -> float:
+        """Share of the perfect simulator's draws agreeing for no more foods than the table."""
+        return float(np.mean(self.draws_agree <= self.observed_agree))
+
+    @property
     def observed_mae(self) -> float:
         return float(np.mean([abs(c.sim_rate - c.real_rate) for c in self.cells]))
 
@@ -109,7 +114,8 @@ class Floor:
             "foods": self.foods,
             "observed_best_agree": self.observed_agree,
             "perfect_best_agree": {"mean": float(self.draws_agree.mean()),
-                                   "q05": float(np.quantile(self.draws_agree, 0.05))},
+                                   "q05": float(np.quantile(self.draws_agree, 0.05)),
+                                   "at_most_observed": self.agree_at_most_observed},
             "cells_off": [{"food": c.food, "action": c.action, "sim_rate": c.sim_rate,
                            "sim_counted": c.sim_counted, "real_rate": c.real_rate,
                            "real_trials": c.real_trials, "p_value": c.p_value}
@@ -198,8 +204,8 @@ def format_floor(floor: Floor, alpha: float = 0.05, goal: float = 0.12) -> str:
     share = ("none" if floor.p_value == 0.0 else f"{100 * floor.p_value:.2g} %") + " of the draws"
     lines.append(f"this table: MAE {floor.observed_mae:.3f}; a perfect simulator scores at "
                  f"least that in {share}")
-    at_most = float(np.mean(floor.draws_agree <= floor.observed_agree))
     lines.append(f"best strategy agreeing: {floor.observed_agree} of {floor.foods} foods in this "
                  f"table; a perfect simulator {floor.draws_agree.mean():.1f} on average, and "
-                 f"{floor.observed_agree} or fewer in {100 * at_most:.0f} % of draws")
+                 f"{floor.observed_agree} or fewer in {100 * floor.agree_at_most_observed:.0f} % of "
+                 f"draws")
     return "\n".join(lines)
