@@ -30,9 +30,12 @@ def test_the_monitor_flags_an_item_pushed_into_the_plate_and_non_finite_state():
     assert monitor.item_tunnelled and monitor.non_finite
 
 
-# Attempts in which a wrong, deep contact threw the item: a kale part landing on edge (libccd's
-# MPR: 36 mm, nearly horizontal), kale pressed flat (MPR: 94 mm), and a celery stick pressed by
-# the tines (GJK/EPA against the cylinder the well used to be: 93 mm, through its side).
+# Attempts in which a wrong, deep contact threw the item in the 5,000-attempt stress run: kale
+# pressed flat (libccd's MPR: 94 mm; replayed with MPR on today's scene, 39 mm deep and 3.9 m/s)
+# and a celery stick pressed by the tines (GJK/EPA against the cylinder the well used to be:
+# 93 mm through its side; replayed with that cylinder, 94 mm and through the plate). The third,
+# a kale part landing on edge (MPR: 36 mm), no longer replays its throw with MPR (2-3 mm): it
+# stays as a check that a thin leaf landing on edge meets a shallow contact.
 THROWN = [("kale", "TA-90", 1441645165), ("kale", "VS-90", 1274180394),
           ("celery", "VS-90", 1910911945)]
 
@@ -45,18 +48,22 @@ def test_an_item_pressed_on_or_landing_on_the_plate_gets_a_shallow_contact(food,
     food_geoms = {m.geom(g).id for g in sim.scene.names.food_geoms}
     body = m.body(sim.scene.names.food_body).id
     deepest_m, fastest_m_s = [0.0], [0.0]
-    step = sim.skewer.apply
 
-    def watched(d: mujoco.MjData) -> None:
-        step(d)
+    def watch(_m: mujoco.MjModel, d: mujoco.MjData) -> None:
+        # MuJoCo's control callback runs inside every mj_step, after the collision, so it also
+        # sees the steps the simulator takes in one batch while the skewer is idle (a leaf in
+        # flight or landing), which a wrapper around the skewer's per-step apply would not.
         for i in range(d.ncon):
             c = d.contact[i]
             if int(c.geom[0]) in food_geoms or int(c.geom[1]) in food_geoms:
                 deepest_m[0] = min(deepest_m[0], float(c.dist))
         fastest_m_s[0] = max(fastest_m_s[0], float(np.linalg.norm(d.cvel[body][3:])))
 
-    sim.skewer.apply = watched
-    sim.attempt(parse_action(action), recorder=monitor)
+    mujoco.set_mjcb_control(watch)
+    try:
+        sim.attempt(parse_action(action), recorder=monitor)
+    finally:
+        mujoco.set_mjcb_control(None)
     assert not monitor.item_tunnelled
     assert deepest_m[0] > -0.005, deepest_m[0]
     assert fastest_m_s[0] < 2.0, fastest_m_s[0]
