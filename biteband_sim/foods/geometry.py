@@ -29,15 +29,24 @@ PLANE_TOL_M = 1e-9
 SurfaceFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
-def thick_sheet(mid: SurfaceFn, normal: SurfaceFn, thickness_m: float, nu: int, nv: int) -> trimesh.Trimesh:
+def thick_sheet(mid: SurfaceFn, normal: SurfaceFn, thickness_m: float, nu: int, nv: int,
+                above_m: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None
+                ) -> trimesh.Trimesh:
     """A closed sheet of ``thickness_m`` around the mid-surface ``mid(u, v)`` (u, v in [0, 1]).
 
     ``mid`` and ``normal`` map (nu, nv) parameter grids to (nu, nv, 3) points and unit normals.
     The sheet is the mid-surface offset by +-thickness/2 along the normal, closed by side walls.
+    ``above_m`` (optional) maps the grids to (nu, nv) extra thickness [m, >= 0] added on the
+    top side only (a vein standing on a leaf), so the underside the sheet rests on is unchanged.
     """
     u, v = np.meshgrid(np.linspace(0.0, 1.0, nu), np.linspace(0.0, 1.0, nv), indexing="ij")
     p, n = mid(u, v), normal(u, v)
     top, bottom = p + 0.5 * thickness_m * n, p - 0.5 * thickness_m * n
+    if above_m is not None:
+        extra = np.asarray(above_m(u, v), dtype=float)
+        if extra.shape != u.shape or np.any(extra < 0.0):
+            raise ConfigError("thick_sheet: above_m must give (nu, nv) thicknesses >= 0")
+        top = top + extra[..., None] * n
     vertices = np.concatenate([top.reshape(-1, 3), bottom.reshape(-1, 3)])
 
     def idx(i: int, j: int, layer: int) -> int:
@@ -57,6 +66,23 @@ def thick_sheet(mid: SurfaceFn, normal: SurfaceFn, thickness_m: float, nu: int, 
         a, b, c, d = idx(i0, j0, 0), idx(i1, j1, 0), idx(i1, j1, 1), idx(i0, j0, 1)
         faces += [[a, d, c], [a, c, b]]
     return _closed(trimesh.Trimesh(vertices, np.asarray(faces), process=True))
+
+
+def vertical_chord_m(vertices_m: np.ndarray, faces: np.ndarray, x_m: float, y_m: float) -> float:
+    """Length of the vertical chord through a closed mesh at (x, y): the spread of the heights
+    where the vertical line meets its triangles (0 if it misses)."""
+    tri = np.asarray(vertices_m)[np.asarray(faces)]
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    v0, v1 = b[:, :2] - a[:, :2], c[:, :2] - a[:, :2]
+    w = np.array([x_m, y_m]) - a[:, :2]
+    det = v0[:, 0] * v1[:, 1] - v0[:, 1] * v1[:, 0]
+    ok = np.abs(det) > 1e-15
+    safe = np.where(ok, det, 1.0)
+    s = np.where(ok, (w[:, 0] * v1[:, 1] - w[:, 1] * v1[:, 0]) / safe, -1.0)
+    t = np.where(ok, (v0[:, 0] * w[:, 1] - v0[:, 1] * w[:, 0]) / safe, -1.0)
+    hit = ok & (s >= 0.0) & (t >= 0.0) & (s + t <= 1.0)
+    z = (a[:, 2] + s * (b[:, 2] - a[:, 2]) + t * (c[:, 2] - a[:, 2]))[hit]
+    return float(np.ptp(z)) if z.size >= 2 else 0.0
 
 
 def lathe(radius_m: np.ndarray, axial_m: np.ndarray, sections: int) -> trimesh.Trimesh:
@@ -134,12 +160,15 @@ def _rest_transform(mesh: trimesh.Trimesh) -> np.ndarray:
         pts = h.vertices[np.unique(h.faces[inverse.ravel() == k])]
         if len(pts) < 3:
             continue
-        # Stable if the centre of mass projects inside the face polygon (with a small margin).
+        # Stable if the centre of mass projects inside the face polygon by 10 um or more. A
+        # finely faceted underside (a cupped leaf's 2 mm strips) may put the centre of mass
+        # within a fraction of a millimetre of the edge between two faces: a wider margin
+        # rejects both and stands the piece on its edge.
         e1 = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
         e1 /= np.linalg.norm(e1)
         e2 = np.cross(n, e1)
         uv = np.stack([(pts - com) @ e1, (pts - com) @ e2], axis=1)
-        if _inside_convex_polygon(uv, margin=1e-4):
+        if _inside_convex_polygon(uv, margin=1e-5):
             return trimesh.geometry.align_vectors(n, down)
     raise ConfigError("food mesh has no stable resting face")
 

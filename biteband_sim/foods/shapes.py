@@ -8,6 +8,8 @@ assisted feeding (one bite: every piece fits a 4 x 4 x 7 cm box).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from biteband_sim._lazy import lazy_import
 
@@ -182,12 +184,33 @@ def strawberry_half(rng: np.random.Generator) -> trimesh.Trimesh:
     return g.hull(np.array(pts))
 
 
+# Romaine lettuce: a torn bite piece from the upper leaf carries a stretch of the midrib or of a
+# main vein, a crisp strip standing on the lamina's upper side (the midrib thins from about a
+# centimetre at the leaf's base to a couple of millimetres near its tip: an estimate for pieces
+# torn from the upper leaf, as served). Its total thickness is drawn in this range [m]; at the
+# low end it is no thicker than the sheet (a piece torn between veins).
+LETTUCE_VEIN_M = (0.0015, 0.005)
+# Its width across the piece [m]: a flat crest with a 1.2 mm flank on either side.
+LETTUCE_VEIN_WIDTH_M = (0.005, 0.008)
+VEIN_FLANK_M = 0.0012
+# Where it runs, as a share of the piece's width either side of its middle.
+VEIN_OFFSET_SHARE = 0.2
+
+
 def _leaf(rng: np.random.Generator, length: tuple[float, float], width: tuple[float, float],
-          thickness_m: float, radius: tuple[float, float]) -> trimesh.Trimesh:
-    """A torn leaf piece: rounded outline, 1-2 mm sheet, cupped across its width."""
+          thickness_m: float, radius: tuple[float, float],
+          vein_m: tuple[float, float] | None = None,
+          vein_width_m: tuple[float, float] = LETTUCE_VEIN_WIDTH_M,
+          vein_offset_share: float = VEIN_OFFSET_SHARE) -> trimesh.Trimesh:
+    """A torn leaf piece: rounded outline, 1-2 mm sheet, cupped across its width; with
+    ``vein_m``, a vein of that total thickness and ``vein_width_m`` wide along its length
+    (``LETTUCE_VEIN_*``), within ``vein_offset_share`` of the width either side of the piece's
+    middle."""
     lx, ly = _u(rng, *length), _u(rng, *width)
     r = _u(rng, *radius)
-    nv = 8  # even: a flat strip at the bottom of the cup to rest on
+    # Even: a flat strip at the bottom of the cup to rest on. A vein needs a finer grid across
+    # the width (17 strips of under 2 mm, so its crest always holds a grid line).
+    nv = 8 if vein_m is None else 18
     rounding = _u(rng, 0.3, 0.5)
 
     def outline(v: np.ndarray) -> np.ndarray:
@@ -202,7 +225,19 @@ def _leaf(rng: np.random.Generator, length: tuple[float, float], width: tuple[fl
         n = np.stack([0.0 * u, -y / r, np.ones_like(u)], -1)
         return n / np.linalg.norm(n, axis=-1, keepdims=True)
 
-    return g.thick_sheet(mid, normal, thickness_m, 2, nv)
+    above: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None
+    if vein_m is not None:
+        height = max(0.0, _u(rng, *vein_m) - thickness_m)
+        vein_w = _u(rng, *vein_width_m)
+        y_vein = _u(rng, -vein_offset_share, vein_offset_share) * ly
+
+        def vein(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+            off = np.abs((v - 0.5) * ly - y_vein)  # distance across the piece from its line
+            return height * np.clip((0.5 * vein_w - off) / VEIN_FLANK_M, 0.0, 1.0)
+
+        above = vein
+
+    return g.thick_sheet(mid, normal, thickness_m, 2, nv, above_m=above)
 
 
 def kale_leaf(rng: np.random.Generator) -> trimesh.Trimesh:
@@ -210,9 +245,13 @@ def kale_leaf(rng: np.random.Generator) -> trimesh.Trimesh:
     return _leaf(rng, (0.030, 0.037), (0.025, 0.032), 0.0020, (0.04, 0.07))
 
 
-def lettuce_leaf(rng: np.random.Generator) -> trimesh.Trimesh:
-    """Lettuce piece 3.2-3.7 x 2.8-3.4 cm, 1.5 mm, gently cupped (R 6-12 cm)."""
-    return _leaf(rng, (0.032, 0.037), (0.028, 0.034), 0.0015, (0.06, 0.12))
+def lettuce_leaf(rng: np.random.Generator, vein_m: tuple[float, float] = LETTUCE_VEIN_M,
+                 vein_width_m: tuple[float, float] = LETTUCE_VEIN_WIDTH_M,
+                 vein_offset_share: float = VEIN_OFFSET_SHARE) -> trimesh.Trimesh:
+    """Romaine piece 3.2-3.7 x 2.8-3.4 cm, 1.5 mm, gently cupped (R 6-12 cm), with a vein
+    1.5-5 mm thick and 5-8 mm wide along its length (``LETTUCE_VEIN_M``)."""
+    return _leaf(rng, (0.032, 0.037), (0.028, 0.034), 0.0015, (0.06, 0.12),
+                 vein_m=vein_m, vein_width_m=vein_width_m, vein_offset_share=vein_offset_share)
 
 
 def spinach_leaf(rng: np.random.Generator) -> trimesh.Trimesh:

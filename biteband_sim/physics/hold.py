@@ -26,6 +26,20 @@ import numpy as np
 # rest pose.
 WELD_SOLREF = (-2500.0, -10.0)
 WELD_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
+# MuJoCo scales a constraint's force by the mass it moves, so a weld of the same solref is
+# softer in newtons per millimetre for a lighter item: under 0.1 N a 0.3 g leaf gives twice as
+# far as a 1 g item (1.3 against 0.7 mm, tests/physics/test_hold.py). In a traced lettuce VS-0
+# attempt the fork pressed the pierced leaf against the plate through the weld and then rose:
+# the weld's play let the four tines slide out of the 3 mm vein before the leaf moved (play of
+# the numerical hold, not of the flesh). Below this mass the weld is stiffened to this mass's
+# newtons per millimetre, with the same damping ratio.
+WELD_MIN_MASS_KG = 0.001
+
+
+def weld_solref(mass_kg: float) -> tuple[float, float]:
+    """The weld's direct solref (stiffness, damping) for an item of ``mass_kg``."""
+    stiffen = max(1.0, WELD_MIN_MASS_KG / mass_kg)
+    return (WELD_SOLREF[0] * stiffen, WELD_SOLREF[1] * float(np.sqrt(stiffen)))
 _EQUALITY = int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)
 
 
@@ -133,4 +147,4 @@ class WeldHold:
         return pos, quat
 
 
-__all__ = ["WELD_SOLIMP", "WELD_SOLREF", "WeldHold"]
+__all__ = ["WELD_MIN_MASS_KG", "WELD_SOLIMP", "WELD_SOLREF", "WeldHold", "weld_solref"]

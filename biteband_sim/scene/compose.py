@@ -12,7 +12,7 @@ import mujoco
 import numpy as np
 
 from biteband_sim.foods.base import FoodItem
-from biteband_sim.physics.hold import WELD_SOLIMP, WELD_SOLREF
+from biteband_sim.physics.hold import WELD_SOLIMP, weld_solref
 from biteband_sim.scene import camera as camera_mod
 from biteband_sim.scene import collision
 from biteband_sim.scene.arm import build_arm
@@ -203,7 +203,7 @@ def build_scene(item: FoodItem | None, background: BackgroundLayout | None = Non
         # The flesh's hold on inserted tines (physics/hold.py): off until a tine pierces.
         spec.add_equality(name=SKEWER_WELD, type=mujoco.mjtEq.mjEQ_WELD,
                           objtype=mujoco.mjtObj.mjOBJ_BODY, name1=names.fork_body,
-                          name2=FOOD_BODY, active=False, solref=list(WELD_SOLREF),
+                          name2=FOOD_BODY, active=False, solref=list(weld_solref(item.mass_kg)),
                           solimp=list(WELD_SOLIMP))
     model = spec.compile()
     if item is not None:

@@ -4,7 +4,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from biteband_sim.physics.hold import WELD_SOLIMP, WELD_SOLREF, WeldHold
+from biteband_sim.physics.hold import (
+    WELD_MIN_MASS_KG, WELD_SOLIMP, WELD_SOLREF, WeldHold, weld_solref)
 
 _XML = """
 <mujoco>
@@ -13,7 +14,7 @@ _XML = """
     <body name="fork" pos="0 0 0.3" mocap="true"><geom type="box" size="0.005 0.005 0.02"
       contype="0" conaffinity="0"/></body>
     <body name="food" pos="0 0 0.25"><freejoint/>
-      <geom type="box" size="0.01 0.01 0.01" mass="0.01" contype="0" conaffinity="0"/></body>
+      <geom type="box" size="0.01 0.01 0.01" mass="{mass}" contype="0" conaffinity="0"/></body>
   </worldbody>
   <equality>
     <weld name="w" body1="fork" body2="food" active="false" solref="{solref}"
@@ -23,10 +24,9 @@ _XML = """
 """
 
 
-@pytest.fixture()
-def rig():
-    xml = _XML.format(solref=" ".join(map(str, WELD_SOLREF)),
-                      solimp=" ".join(map(str, WELD_SOLIMP)))
+def _rig(mass_kg=0.01, solref=WELD_SOLREF):
+    xml = _XML.format(solref=" ".join(map(str, solref)), solimp=" ".join(map(str, WELD_SOLIMP)),
+                      mass=mass_kg)
     model = mujoco.MjModel.from_xml_string(xml)
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
@@ -34,6 +34,11 @@ def rig():
     weld = WeldHold(model, model.equality("w").id, fork, food,
                     int(model.jnt_dofadr[model.body_jntadr[food]]))
     return model, data, weld
+
+
+@pytest.fixture()
+def rig():
+    return _rig()
 
 
 def _run(model, data, seconds):
@@ -108,3 +113,33 @@ def test_turning_moves_the_rest_pose_only_about_the_overloaded_axis(rig):
     angle = np.zeros(3)
     mujoco.mju_quat2Vel(angle, eq[6:10], 1.0)
     np.testing.assert_allclose(angle, [0.05, 0.0, 0.0], atol=1e-9)
+
+
+def test_the_weld_keeps_its_solref_from_one_gram_up_and_is_stiffened_below():
+    assert weld_solref(0.01) == WELD_SOLREF
+    assert weld_solref(WELD_MIN_MASS_KG) == WELD_SOLREF
+    k, b = weld_solref(0.25 * WELD_MIN_MASS_KG)
+    assert k == pytest.approx(4.0 * WELD_SOLREF[0]) and b == pytest.approx(2.0 * WELD_SOLREF[1])
+
+
+def _give_under_push_m(mass_kg, solref, push_n):
+    """How far a welded item of ``mass_kg`` gives under a steady push (gravity off)."""
+    model, data, weld = _rig(mass_kg, solref)
+    model.opt.gravity[:] = 0.0
+    weld.engage(data)
+    food = model.body("food").id
+    data.xfrc_applied[food, 2] = push_n
+    _run(model, data, 1.0)
+    return float(data.xpos[food][2] - 0.25)
+
+
+def test_a_light_item_gives_no_more_under_a_push_than_a_one_gram_one():
+    # MuJoCo scales the weld's force by the mass it moves: with one solref, a 0.3 g leaf gives
+    # about twice as far as a 1 g item under the same 0.1 N (not 3.3 times: the impedance rises
+    # with the offset over solimp's 1 mm width).
+    one_gram = _give_under_push_m(WELD_MIN_MASS_KG, WELD_SOLREF, 0.1)
+    leaf_plain = _give_under_push_m(0.0003, WELD_SOLREF, 0.1)
+    leaf = _give_under_push_m(0.0003, weld_solref(0.0003), 0.1)
+    assert one_gram > 0.0
+    assert leaf_plain > 1.7 * one_gram
+    assert leaf == pytest.approx(one_gram, rel=0.05)

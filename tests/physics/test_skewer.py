@@ -1,6 +1,7 @@
 """Small physical tests of the skewer model, each on an apple-shaped item of chosen material."""
 
 from dataclasses import replace
+from functools import partial
 
 import numpy as np
 import pytest
@@ -261,3 +262,25 @@ def test_the_stacked_face_planes_clip_and_contain_exactly_as_part_by_part():
         assert planes.contains(p0) == inside
         hits += expected[2] > 0.0
     assert 300 < hits < 2700  # both cases are exercised
+
+
+def _lettuce(vein_m: float, width_m: float = 0.010):
+    from biteband_sim.foods.catalogue import LETTUCE
+    from biteband_sim.foods.library import LibraryFood
+    from biteband_sim.foods.shapes import lettuce_leaf
+
+    shape = partial(lettuce_leaf, vein_m=(vein_m, vein_m), vein_width_m=(width_m, width_m),
+                    vein_offset_share=0.0)
+    return LibraryFood(replace(LETTUCE, shape=shape))
+
+
+def test_tines_pierce_and_carry_a_lettuce_piece_by_its_vein_but_not_a_flat_one():
+    # VS-0 lays the row along the vein, which runs along the piece through its middle. A 4.5 mm
+    # vein has flesh ahead of the tips; a flat 1.5 mm sheet pressed on the plate has not. A tip
+    # that lands on the vein's shoulder (aim and axis noise) slides down it: not every try holds.
+    veined = [_attempt(_lettuce(0.0045), "VS-0", seed)[1] for seed in range(8)]
+    flat = [_attempt(_lettuce(0.0015), "VS-0", seed)[1] for seed in range(8)]
+    held = [r for r in veined if r.outcome == "success" and r.reason == "held"]
+    assert len(held) >= 5
+    assert all(r.tines_pierced >= 2 for r in held)
+    assert all(r.tines_pierced == 0 and r.outcome == "failure" for r in flat)
