@@ -145,6 +145,9 @@ class FoodItem:
         visual: optional render-only mesh (None: render the collision parts).
         ripeness: where this item lies in its type's firmness range, 0 = firmest (unripe /
             freshest) .. 1 = softest (ripe / least turgid); it set the material above.
+        arch_give_m: how far the item's crown gives under one tine's puncture load where it
+            bridges the gap between its supports (a pepper strip or celery's C resting on its
+            edges, ``foods/arch.py``) [m]; 0 for items resting on their underside.
     """
 
     food: str
@@ -155,6 +158,7 @@ class FoodItem:
     yaw_rad: float
     visual: VisualMesh | None = None
     ripeness: float = 0.5
+    arch_give_m: float = 0.0
 
     @property
     def volume_m3(self) -> float:

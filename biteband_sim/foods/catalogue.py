@@ -71,6 +71,7 @@ BELL_PEPPER = FoodSpec(
     lamina=None, fracture_stress=None,
     rgba_firm=(0.85, 0.10, 0.08, 1.0), rgba_soft=(0.78, 0.12, 0.08, 1.0),
     ripeness_means="turgid (0) .. limp (1) wall",
+    arches=True,
 )
 
 BROCCOLI = FoodSpec(
@@ -140,6 +141,7 @@ CELERY = FoodSpec(
     fracture_stress=Figure(6.0e5, "Pa", f"crisp petiole snaps across, ~0.5-0.8 MPa ({MOHSENIN})"),
     rgba_firm=(0.62, 0.82, 0.45, 1.0), rgba_soft=(0.68, 0.80, 0.50, 1.0),
     ripeness_means="crisp (0) .. limp (1)",
+    arches=True,
 )
 
 CHERRY_TOMATO = FoodSpec(
@@ -225,7 +227,7 @@ KIWI = FoodSpec(
 )
 
 LETTUCE = FoodSpec(
-    name="lettuce", cut="torn lettuce piece ~3.5 x 3 cm",
+    name="lettuce", cut="torn romaine piece ~3.5 x 3 cm, a stretch of vein along it",
     shape=shapes.lettuce_leaf, concave=True, rolls=False, density=None,
     friction_plate=Figure(0.45, "-", f"wet, conforming leaf on ceramic ({_MU_NOTE})"),
     friction_steel=Figure(0.30, "-", f"wet leaf on steel ({_MU_NOTE})"),

@@ -20,7 +20,7 @@ from biteband_sim._lazy import lazy_import
 
 trimesh = lazy_import("trimesh")
 
-from biteband_sim.foods import geometry
+from biteband_sim.foods import arch, geometry
 from biteband_sim.foods.base import ConvexPart, FoodItem, FoodType
 from biteband_sim.foods.decompose import decompose
 from biteband_sim.foods.spec import FoodSpec
@@ -91,10 +91,12 @@ class LibraryFood(FoodType):
         offset = CENTRE_OFFSET_M * rng.uniform(-1.0, 1.0, size=2)
         yaw = float(rng.uniform(-0.5 * YAW_RANGE_RAD, 0.5 * YAW_RANGE_RAD))
         z_min = float(min(p.vertices_m[:, 2].min() for p in parts))
+        give = (arch.crown_give_m(visual.vertices_m, visual.faces, material.puncture_force_n,
+                                  self.spec.modulus_pa(ripeness)) if self.spec.arches else 0.0)
         return FoodItem(
             food=self.name, parts=parts, material=material, rgba=rgba,
             pos_m=np.array([offset[0], offset[1], -z_min]), yaw_rad=yaw,
-            visual=visual, ripeness=ripeness,
+            visual=visual, ripeness=ripeness, arch_give_m=give,
         )
 
     def describe(self) -> dict:

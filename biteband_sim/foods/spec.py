@@ -101,6 +101,8 @@ class FoodSpec:
         fracture_stress: tensile fracture stress [Pa] of brittle flesh (None: does not split).
         rgba_firm, rgba_soft: colour at ripeness 0 and 1.
         ripeness_means: what ripeness 0..1 stands for for this food, in words.
+        arches: the cut rests on two edges with a gap beneath, bridging it like a beam (pepper
+            strips, celery's C-section), so its crown gives under a tine (``foods/arch.py``).
     """
 
     name: str
@@ -119,6 +121,7 @@ class FoodSpec:
     rgba_firm: tuple[float, float, float, float]
     rgba_soft: tuple[float, float, float, float]
     ripeness_means: str
+    arches: bool = False
 
     def __post_init__(self) -> None:
         if (self.flesh is None) == (self.lamina is None):

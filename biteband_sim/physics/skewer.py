@@ -71,7 +71,8 @@ SKIN_RESPONSE_TIME_S = 0.030
 # and vegetable tissue in compression, Mohsenin 1986 ch. 6) times the ~1.5 mm tip [m]. The
 # contacts here are rigid, so a tine that touches first would otherwise carry the whole push;
 # with compliant flesh every tine whose tip is within this depth of the surface is pressing
-# too, and the push is shared among them (``_shared_push``).
+# too, and the push is shared among them (``_shared_push``). An item that bridges a gap (a pepper
+# strip on its edges) also bends under the first tine: ``FoodItem.arch_give_m`` adds to this.
 INDENT_AT_PUNCTURE_M = 0.0005
 # A tine pulled back this far behind its entry point has left the item [m].
 EXIT_MARGIN_M = 0.0002
@@ -188,6 +189,9 @@ class SkewerModel:
         self._any_push = False
         self._force_buf = np.empty(6)
         self._item = item
+        # Tips within this depth of the surface press too: the tip's indentation, plus what an
+        # arched item's crown gives under a tine (foods/arch.py).
+        self._share_depth_m = INDENT_AT_PUNCTURE_M + item.arch_give_m
         self.split = False  # the item has split along the tine row (brittle fracture)
         self._hold_scale = 1.0
         self._hold_out = np.zeros(N_OUT)  # hold_load's result, reused every step
@@ -382,7 +386,8 @@ class SkewerModel:
 
     def _shared_push(self, data: mujoco.MjData, axial: np.ndarray) -> np.ndarray:
         """Per-tine push with the touching tines' total shared among every tine pressing the
-        flesh: those touching and those whose tips lie within INDENT_AT_PUNCTURE_M of it."""
+        flesh: those touching and those whose tips lie within INDENT_AT_PUNCTURE_M of it (plus
+        an arched item's give, ``FoodItem.arch_give_m``)."""
         touching = self.touching.tolist()
         inserted = self.inserted.tolist()
         total = 0.0  # summed in tine order, as numpy sums four values
@@ -398,7 +403,7 @@ class SkewerModel:
             tips = data.xpos[self._fork] + self._tips_fork @ R_fork.T
             for tine in candidates:
                 tip = R_food.T @ (tips[tine] - data.xpos[self._food])
-                if self._planes.clip(tip, tip + INDENT_AT_PUNCTURE_M * w_item)[2] > 0.0:
+                if self._planes.clip(tip, tip + self._share_depth_m * w_item)[2] > 0.0:
                     n_pressing += 1
         share = total / max(n_pressing, 1)
         return np.where(self.touching, share, 0.0)
