@@ -284,3 +284,23 @@ def test_tines_pierce_and_carry_a_lettuce_piece_by_its_vein_but_not_a_flat_one()
     assert len(held) >= 5
     assert all(r.tines_pierced >= 2 for r in held)
     assert all(r.tines_pierced == 0 and r.outcome == "failure" for r in flat)
+
+
+def test_a_pepper_strips_arch_gives_so_ta90s_four_tines_share_the_push_and_none_pierces():
+    # TA-90 lays the row across the strip's arch: the middle two tines meet the crown first.
+    # Without the arch's give they take TA's 10 N as a pair (5 N each, over the 3.3 N skin) and
+    # pierce before the outer two touch; with it all four press (2.5 N each) and none pierces.
+    from biteband_sim.evaluation.trials import TrialSpec
+    from biteband_sim.foods.catalogue import BELL_PEPPER
+    from biteband_sim.foods.library import LibraryFood
+
+    class Unbending(LibraryFood):
+        def sample(self, rng):
+            return replace(super().sample(rng), arch_give_m=0.0)
+
+    seeds = [TrialSpec("bell_pepper", 5, trial, 0).seed for trial in range(6)]
+    arched = [Simulator(LibraryFood(BELL_PEPPER), s).attempt(parse_action("TA-90")) for s in seeds]
+    rigid = [Simulator(Unbending(BELL_PEPPER), s).attempt(parse_action("TA-90")) for s in seeds]
+    assert sum(r.outcome == "success" for r in rigid) >= 5
+    assert sum(r.outcome == "success" for r in arched) <= 2
+    assert sum(r.reason == "not_pierced" for r in arched) >= 3
