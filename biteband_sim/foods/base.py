@@ -148,6 +148,8 @@ class FoodItem:
         arch_give_m: how far the item's crown gives under one tine's puncture load where it
             bridges the gap between its supports (a pepper strip or celery's C resting on its
             edges, ``foods/arch.py``) [m]; 0 for items resting on their underside.
+        sheet: the item is a leaf modelled as a sheet (a lamina, cut by a punch only over a
+            support that gives, ``physics/skewer.py``).
     """
 
     food: str
@@ -159,6 +161,7 @@ class FoodItem:
     visual: VisualMesh | None = None
     ripeness: float = 0.5
     arch_give_m: float = 0.0
+    sheet: bool = False
 
     @property
     def volume_m3(self) -> float:

@@ -97,6 +97,7 @@ class LibraryFood(FoodType):
             food=self.name, parts=parts, material=material, rgba=rgba,
             pos_m=np.array([offset[0], offset[1], -z_min]), yaw_rad=yaw,
             visual=visual, ripeness=ripeness, arch_give_m=give,
+            sheet=self.spec.lamina is not None,
         )
 
     def describe(self) -> dict:

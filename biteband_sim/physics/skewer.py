@@ -192,6 +192,15 @@ class SkewerModel:
         # Tips within this depth of the surface press too: the tip's indentation, plus what an
         # arched item's crown gives under a tine (foods/arch.py).
         self._share_depth_m = INDENT_AT_PUNCTURE_M + item.arch_give_m
+        # A leaf lying on supports that give (the lettuce bed's leaves, ellipsoids): pressed onto
+        # them it is punched through as over a punch test's die (``_over_soft_support``).
+        self._soft_supports: list[int] = []
+        if item.sheet:
+            for g in names.soft_support_geoms:
+                gid = model.geom(g).id
+                if model.geom_type[gid] != mujoco.mjtGeom.mjGEOM_ELLIPSOID:
+                    raise ValueError(f"soft support {g} must be an ellipsoid")
+                self._soft_supports.append(gid)
         self.split = False  # the item has split along the tine row (brittle fracture)
         self._hold_scale = 1.0
         self._hold_out = np.zeros(N_OUT)  # hold_load's result, reused every step
@@ -378,11 +387,30 @@ class SkewerModel:
             for tine in pierced:
                 # Only a push that drives the tip into the item pierces it; a tip pressing on
                 # an edge or corner with the flesh beside rather than ahead of it slides off.
-                ahead = R_food.T @ (tips_world[tine] + PIERCE_LOOKAHEAD_M * axis_world - food_pos)
-                if not self._planes.contains(ahead):
+                ahead_world = tips_world[tine] + PIERCE_LOOKAHEAD_M * axis_world
+                ahead = R_food.T @ (ahead_world - food_pos)
+                if not self._planes.contains(ahead) and not (
+                        self._soft_supports and self._over_soft_support(
+                            data, R_food.T @ (tips_world[tine] - food_pos), ahead, ahead_world)):
                     continue
                 self._pierce(data, int(tine), R_food, food_pos, axis_world, tips_world[tine],
                              R_fork[:, 0])
+
+    def _over_soft_support(self, data: mujoco.MjData, tip_item: np.ndarray,
+                           ahead_item: np.ndarray, ahead_world: np.ndarray) -> bool:
+        """A sheet pressed onto a support that gives: the tine's path ahead crosses the sheet
+        and ends in the support. A leaf's punch strength is measured over a die's hole (the
+        punch pushes the lamina into it and shears it round the punch's edge); a bed of leaves
+        yields under the tip in the same way, where the hard plate does not."""
+        if self._planes.clip(tip_item, ahead_item)[2] <= 0.0:
+            return False  # the tip is beside the sheet, not over it
+        for g in self._soft_supports:
+            R = data.geom_xmat[g].reshape(3, 3)
+            d = R.T @ (ahead_world - data.geom_xpos[g])
+            a, b, c = self.model.geom_size[g]
+            if (d[0] / a) ** 2 + (d[1] / b) ** 2 + (d[2] / c) ** 2 <= 1.0:
+                return True
+        return False
 
     def _shared_push(self, data: mujoco.MjData, axial: np.ndarray) -> np.ndarray:
         """Per-tine push with the touching tines' total shared among every tine pressing the

@@ -60,6 +60,8 @@ class SceneNames:
     plate_body: str
     support_geoms: tuple[str, ...]
     plate_geoms: tuple[str, ...]
+    # Supports that give under a tine (the lettuce bed's leaves); the plate and table do not.
+    soft_support_geoms: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -195,7 +197,8 @@ def build_scene(item: FoodItem | None, background: BackgroundLayout | None = Non
     extra_supports = add_background(spec, background, base.plate_surface_z_m,
                                     base.plate_centre_xy_m)
     if extra_supports:
-        names = replace(names, support_geoms=names.support_geoms + extra_supports)
+        names = replace(names, support_geoms=names.support_geoms + extra_supports,
+                        soft_support_geoms=extra_supports)
     if item is not None:
         food_geoms = _add_food(spec, item, base.plate_surface_z_m, base.plate_centre_xy_m)
         names = replace(names, food_body=FOOD_BODY, food_joint=FOOD_JOINT,

@@ -304,3 +304,15 @@ def test_a_pepper_strips_arch_gives_so_ta90s_four_tines_share_the_push_and_none_
     assert sum(r.outcome == "success" for r in rigid) >= 5
     assert sum(r.outcome == "success" for r in arched) <= 2
     assert sum(r.reason == "not_pierced" for r in arched) >= 3
+
+
+def test_a_leaf_on_a_bed_of_leaves_is_punched_through_but_not_on_the_bare_plate():
+    # A leaf's punch strength is measured over a die: the bed gives under the tip like the die's
+    # hole, the hard plate does not. Kale pieces have no vein: on the plate no flesh lies ahead.
+    from biteband_sim.evaluation.trials import TrialSpec
+
+    seeds = [TrialSpec("kale", 0, trial, 7).seed for trial in range(4)]
+    on_bed = [Simulator("kale", s, background="lettuce").attempt(parse_action("VS-0")) for s in seeds]
+    on_plate = [Simulator("kale", s).attempt(parse_action("VS-0")) for s in seeds]
+    assert sum(r.outcome == "success" and r.tines_pierced >= 2 for r in on_bed) >= 3
+    assert all(r.tines_pierced == 0 and r.outcome != "success" for r in on_plate)
