@@ -11,6 +11,7 @@ from biteband_sim.actions import ACTION_NAMES, parse_action
 from biteband_sim.atomic import atomic_write, check_output_file
 from biteband_sim.errors import BitebandError, ConfigError
 from biteband_sim.foods import FOOD_NAMES, get_food
+from biteband_sim.scene.background import BACKGROUNDS
 
 EXIT_OK = 0
 EXIT_USAGE = 2
@@ -70,9 +71,11 @@ def _run_stress(args: argparse.Namespace) -> int:
 
     try:
         foods = _parse_foods(args.foods)
+        backgrounds = BACKGROUNDS if args.backgrounds.strip() == "all" \
+            else _csv_list(args.backgrounds)
         check_output_file(args.out)
         config = StressConfig(attempts=args.attempts, seed=args.seed, workers=args.workers,
-                              foods=foods)
+                              foods=foods, backgrounds=backgrounds)
     except BitebandError as exc:
         print(f"biteband: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
@@ -84,6 +87,9 @@ def _run_stress(args: argparse.Namespace) -> int:
                 "crashes", "unclassified")
         print("  ".join(f"{k}={report[k]}" for k in keys))
         print("outcomes: " + ", ".join(f"{k}={v}" for k, v in sorted(report["outcomes"].items())))
+        if len(report["outcomes_by_background"]) > 1:
+            for b, counts in report["outcomes_by_background"].items():
+                print(f"  {b}: " + ", ".join(f"{k}={v}" for k, v in sorted(counts.items())))
         for p in report["problems"][:20]:
             print(f"problem: {p}")
     if args.out is not None:
@@ -122,14 +128,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
         help="random foods, strategies, sizes and poses: count numerical and physical faults",
         description=(
             "Run many attempts with random foods, strategies, item sizes and poses (and a poorer "
-            "aim than the default), watching every control tick; report counts of NaN/Inf "
-            "states, MuJoCo warnings, items tunnelling through the plate, tine tips inside the "
-            "plate, crashes and unclassified attempts."),
+            "aim than the default), on the bare plate or on backgrounds drawn at random, "
+            "watching every control tick; report counts of NaN/Inf states, MuJoCo warnings, "
+            "items tunnelling through the plate or the lettuce bed, tine tips inside the plate, "
+            "crashes and unclassified attempts."),
     )
     s.add_argument("--attempts", type=int, required=True, help="number of attempts")
     s.add_argument("--seed", type=int, default=0, help="study seed (default 0)")
     s.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
     s.add_argument("--foods", help=f"comma-separated foods to draw from (default all)")
+    s.add_argument("--backgrounds", default="isolated",
+                   help=f"comma-separated backgrounds to draw from, or all: "
+                        f"{', '.join(BACKGROUNDS)} (default isolated)")
     s.add_argument("--json", action="store_true", help="print the report as one JSON object")
     s.add_argument("--out", type=Path, help="also write the JSON report to this file")
     s.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")

@@ -1,9 +1,10 @@
 """The stress test: many attempts with random foods, strategies, sizes and poses.
 
 Each attempt is watched at every control tick for non-finite state, MuJoCo warnings, an item
-that tunnelled through the plate, and tine tips that ended up inside the plate; a crash (any
-exception) is caught and counted with its message. Each attempt is still classified with the
-simulator's own outcome and reason.
+that tunnelled through the plate (or, on the lettuce bed, into one of the bed's leaves), and tine
+tips that ended up inside the plate; a crash (any exception) is caught and counted with its
+message. Each attempt is still classified with the simulator's own outcome and reason. The
+attempts run on the bare plate unless more backgrounds are named: then each attempt draws one.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from biteband_sim.errors import ConfigError
 from biteband_sim.evaluation.parallel import map_trials
 from biteband_sim.foods import FOOD_NAMES
 from biteband_sim.runner.simulator import AttemptConfig, Simulator
+from biteband_sim.scene.background import check_background
 from biteband_sim.scene.environment import PLATE_WELL_RADIUS_M
 from biteband_sim.scene.fork import tine_tips_in_fork_m
 
@@ -34,10 +36,15 @@ class StressConfig:
     seed: int = 0
     workers: int = 1
     foods: tuple[str, ...] = FOOD_NAMES
+    backgrounds: tuple[str, ...] = ("isolated",)
 
     def __post_init__(self) -> None:
         if self.attempts < 1 or self.workers < 1:
             raise ConfigError("attempts and workers must be >= 1")
+        if not self.backgrounds:
+            raise ConfigError("backgrounds must name at least one background")
+        for b in self.backgrounds:
+            check_background(b)
 
 
 @dataclass
@@ -46,6 +53,7 @@ class StressResult:
     food: str
     action: str
     seed: int
+    background: str = "isolated"
     outcome: str = ""
     reason: str = ""
     non_finite: bool = False
@@ -70,6 +78,11 @@ class _Monitor:
         self._tips_fork = tine_tips_in_fork_m()  # (4, 3)
         self._centre = np.asarray(sim.scene.plate_centre_xy_m)
         self._surface = sim.scene.plate_surface_z_m
+        # The lettuce bed's leaves (ellipsoids): world -> unit-sphere maps, fixed geoms.
+        self._bed: list[tuple[int, np.ndarray]] = []
+        for g in n.soft_support_geoms:
+            gid = m.geom(g).id
+            self._bed.append((gid, np.asarray(m.geom_size[gid], dtype=float)))
         self.non_finite = False
         self.item_tunnelled = False
         self.tines_in_plate = False
@@ -83,11 +96,20 @@ class _Monitor:
         if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()
                 and np.isfinite(wrench).all()):
             self.non_finite = True
-        if self._in_plate(data.xpos[self._food], PLATE_PENETRATION_LIMIT_M):
+        if self._in_plate(data.xpos[self._food], PLATE_PENETRATION_LIMIT_M) or \
+                self._in_bed_leaf(data, data.xpos[self._food]):
             self.item_tunnelled = True
         self.max_tip_depth_m = max(self.max_tip_depth_m, self._deepest_tip_m(data))
         if self.max_tip_depth_m > PLATE_PENETRATION_LIMIT_M:
             self.tines_in_plate = True
+
+    def _in_bed_leaf(self, data: mujoco.MjData, p: np.ndarray) -> bool:
+        """The item's centre inside one of the lettuce bed's leaves: it sank through the bed."""
+        for gid, semi_axes in self._bed:
+            local = data.geom_xmat[gid].reshape(3, 3).T @ (p - data.geom_xpos[gid])
+            if float(np.sum((local / semi_axes) ** 2)) <= 1.0:
+                return True
+        return False
 
     def _deepest_tip_m(self, data: mujoco.MjData) -> float:
         """Deepest tine tip below the plate surface, inside the well [m] (<= 0: none below)."""
@@ -105,15 +127,18 @@ class _Monitor:
         pass
 
 
-def _one(args: tuple[int, int, tuple[str, ...]]) -> StressResult:
-    index, study_seed, foods = args
+def _one(args: tuple[int, int, tuple[str, ...], tuple[str, ...]]) -> StressResult:
+    index, study_seed, foods, backgrounds = args
     rng = np.random.default_rng(np.random.SeedSequence(study_seed, spawn_key=(index,)))
     food = foods[int(rng.integers(len(foods)))]
     action = ACTIONS[int(rng.integers(N_ACTIONS))]
     seed = int(rng.integers(2**31))
-    res = StressResult(index, food, action.name, seed)
+    # Drawn after the rest, and only when there is a choice: a bare-plate run draws as before.
+    background = backgrounds[int(rng.integers(len(backgrounds)))] if len(backgrounds) > 1 \
+        else backgrounds[0]
+    res = StressResult(index, food, action.name, seed, background)
     try:
-        sim = Simulator(food, seed, AttemptConfig(aim_noise_m=STRESS_AIM_NOISE_M))
+        sim = Simulator(food, seed, AttemptConfig(aim_noise_m=STRESS_AIM_NOISE_M), background)
         monitor = _Monitor(sim)
         record = sim.attempt(action, recorder=monitor)
         res.outcome, res.reason = record.outcome, record.reason
@@ -129,14 +154,18 @@ def _one(args: tuple[int, int, tuple[str, ...]]) -> StressResult:
 
 def run_stress(config: StressConfig, progress: bool = True) -> dict[str, object]:
     """Run the attempts; return counts and the offending attempts (JSON-ready)."""
-    results = map_trials(_one, [(i, config.seed, config.foods) for i in range(config.attempts)],
+    results = map_trials(_one, [(i, config.seed, config.foods, config.backgrounds)
+                                for i in range(config.attempts)],
                          config.workers, "stress", progress)
     bad = [asdict(r) for r in results if r.crash or r.non_finite or r.warnings
            or r.item_tunnelled or r.tines_in_plate or not r.reason]
     outcomes: dict[str, int] = {}
+    by_background: dict[str, dict[str, int]] = {b: {} for b in config.backgrounds}
     for r in results:
         key = r.outcome or "crash"
         outcomes[key] = outcomes.get(key, 0) + 1
+        counts = by_background[r.background]
+        counts[key] = counts.get(key, 0) + 1
     return {
         "config": asdict(config),
         "attempts": len(results),
@@ -147,5 +176,6 @@ def run_stress(config: StressConfig, progress: bool = True) -> dict[str, object]
         "crashes": sum(r.crash is not None for r in results),
         "unclassified": sum(not r.reason for r in results if r.crash is None),
         "outcomes": outcomes,
+        "outcomes_by_background": by_background,
         "problems": bad,
     }

@@ -3,7 +3,10 @@ import numpy as np
 import pytest
 
 from biteband_sim.actions import parse_action
-from biteband_sim.evaluation.stress import STRESS_AIM_NOISE_M, StressConfig, _Monitor, run_stress
+from biteband_sim.cli import main
+from biteband_sim.errors import ConfigError, InvalidChoice
+from biteband_sim.evaluation.stress import (
+    STRESS_AIM_NOISE_M, StressConfig, _Monitor, _one, run_stress)
 from biteband_sim.runner.simulator import AttemptConfig, Simulator
 
 
@@ -14,6 +17,57 @@ def test_a_short_stress_run_counts_no_faults_and_classifies_every_attempt():
                 "unclassified"):
         assert report[key] == 0, report["problems"]
     assert sum(report["outcomes"].values()) == 3
+
+
+def test_a_stress_run_over_every_background_counts_no_faults_and_reports_each_background():
+    report = run_stress(StressConfig(attempts=6, seed=3, foods=("kale", "banana"),
+                                     backgrounds=("isolated", "wall", "lettuce")), progress=False)
+    for key in ("non_finite", "mujoco_warnings", "item_tunnelled", "tines_in_plate", "crashes",
+                "unclassified"):
+        assert report[key] == 0, report["problems"]
+    by_background = report["outcomes_by_background"]
+    assert set(by_background) == {"isolated", "wall", "lettuce"}
+    assert sum(sum(c.values()) for c in by_background.values()) == 6
+
+
+def test_the_background_is_drawn_after_the_rest_so_a_bare_plate_run_draws_as_before():
+    # One attempt each: the same index and seed give the same food, strategy and world seed
+    # whether or not backgrounds are drawn; with one background, that one is used.
+    bare = _one((5, 0, ("kale", "banana", "apple"), ("isolated",)))
+    mixed = _one((5, 0, ("kale", "banana", "apple"), ("isolated", "wall", "lettuce")))
+    only = _one((5, 0, ("kale", "banana", "apple"), ("lettuce",)))
+    assert (bare.food, bare.action, bare.seed) == (mixed.food, mixed.action, mixed.seed)
+    assert (bare.food, bare.action, bare.seed) == (only.food, only.action, only.seed)
+    assert bare.background == "isolated" and only.background == "lettuce"
+    assert only.crash is None and only.reason
+
+
+def test_stress_config_rejects_an_unknown_or_empty_background_list():
+    with pytest.raises(InvalidChoice, match="isolated"):
+        StressConfig(attempts=1, backgrounds=("moon",))
+    with pytest.raises(ConfigError):
+        StressConfig(attempts=1, backgrounds=())
+
+
+def test_stress_cli_refuses_an_unknown_background_in_one_line(capsys):
+    assert main(["stress", "--attempts", "1", "--backgrounds", "isolated,moon"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "moon" in err[0] and "lettuce" in err[0]
+
+
+def test_the_monitor_flags_an_item_sunk_into_a_leaf_of_the_lettuce_bed():
+    sim = Simulator("banana", 0, background="lettuce")
+    monitor = _Monitor(sim)
+    d = sim.data
+    monitor.log_step(d, np.zeros(6), "hold")
+    assert not monitor.item_tunnelled  # resting on the bed
+    leaf = sim.model.geom(sim.scene.names.soft_support_geoms[0]).id
+    food = sim.model.body(sim.scene.names.food_body)
+    qadr = sim.model.jnt_qposadr[food.jntadr[0]]
+    d.qpos[qadr:qadr + 3] = d.geom_xpos[leaf]  # the item's centre in the leaf's middle
+    mujoco.mj_kinematics(sim.model, d)
+    monitor.log_step(d, np.zeros(6), "hold")
+    assert monitor.item_tunnelled
 
 
 def test_the_monitor_flags_an_item_pushed_into_the_plate_and_non_finite_state():
