@@ -9,9 +9,9 @@ from pathlib import Path
 
 from biteband_sim.actions import ACTION_NAMES, parse_action
 from biteband_sim.atomic import atomic_write, check_output_file
-from biteband_sim.errors import BitebandError, ConfigError
+from biteband_sim.errors import BitebandError, ConfigError, InvalidChoice
 from biteband_sim.foods import FOOD_NAMES, get_food
-from biteband_sim.scene.background import BACKGROUNDS
+from biteband_sim.scene.background import BACKGROUNDS, check_background
 
 EXIT_OK = 0
 EXIT_USAGE = 2
@@ -49,11 +49,15 @@ def _run_success_table(args: argparse.Namespace) -> int:
     try:
         foods = _parse_foods(args.foods)
         actions = _parse_actions(args.actions)
-        backgrounds = (("isolated", "wall", "lettuce") if args.real_backgrounds == "all"
-                       else ("isolated",))
+        background = check_background(args.background)
+        real = args.real_backgrounds or background
+        if real not in (*BACKGROUNDS, "all"):
+            raise InvalidChoice("real backgrounds", real, (*BACKGROUNDS, "all"))
+        backgrounds = BACKGROUNDS if real == "all" else (real,)
         check_output_file(args.out)
         config = TableConfig(foods=foods, actions=actions, trials=args.trials, seed=args.seed,
-                             workers=args.workers, real_backgrounds=backgrounds)
+                             workers=args.workers, real_backgrounds=backgrounds,
+                             background=background)
     except BitebandError as exc:
         print(f"biteband: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
@@ -103,9 +107,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
         "success-table",
         help="success rate per food x strategy over N fresh attempts, beside the real robot's",
         description=(
-            "Run N independent attempts per food x strategy (a fresh item on a bare plate each "
-            "time) in worker processes and print the success-rate table, with counts and "
-            "discards, beside the real robot's rate where the SPANet data set has one; plus the "
+            "Run N independent attempts per food x strategy (a fresh item on a bare plate, or on "
+            "--background, each time) in worker processes and print the success-rate table, "
+            "with counts and discards, beside the real robot's rate on the same background "
+            "where the SPANet data set has one; plus the "
             "mean absolute difference and, per food, whether the best strategy agrees. Each "
             "attempt is a pure function of (food, action, seed, config): the same seed gives "
             "the same table whatever the number of workers."),
@@ -116,8 +121,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p.add_argument("--trials", type=int, default=30, help="attempts per cell (default 30)")
     p.add_argument("--seed", type=int, default=0, help="study seed (default 0)")
     p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
-    p.add_argument("--real-backgrounds", choices=("isolated", "all"), default="isolated",
-                   help="real rows to compare with: bare plate only (default) or all backgrounds")
+    p.add_argument("--background", default="isolated",
+                   help=f"where the items lie: {', '.join(BACKGROUNDS)} (default isolated, the "
+                        f"bare plate)")
+    p.add_argument("--real-backgrounds", default=None,
+                   help=f"real rows to compare with: one of {', '.join(BACKGROUNDS)}, or all "
+                        f"(default: the rows of --background)")
     p.add_argument("--json", action="store_true", help="print the table as one JSON object")
     p.add_argument("--out", type=Path, help="also write the JSON to this file (atomically)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")

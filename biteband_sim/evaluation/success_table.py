@@ -1,5 +1,8 @@
 """The success-rate table: N fresh attempts per food x strategy, beside the real robot's rates.
 
+The items lie on one background (the bare plate unless told otherwise) and, by default, the
+real rates are those of the real trials on the same background.
+
 Rates are successes / (successes + failures); discarded attempts (fewer than 2 tines touched)
 do not count, as in the paper. For every cell with real data the table shows the real rate,
 and summarises the mean absolute difference over those cells and, per food, whether the
@@ -20,6 +23,7 @@ from biteband_sim.errors import ConfigError
 from biteband_sim.evaluation.parallel import map_trials
 from biteband_sim.evaluation.proportions import wilson_interval
 from biteband_sim.evaluation.trials import TrialSpec, run_trial
+from biteband_sim.scene.background import check_background
 
 OUTCOMES = ("success", "failure", "discarded")
 
@@ -32,8 +36,10 @@ class TableConfig:
     seed: int = 0
     workers: int = 1
     real_backgrounds: tuple[str, ...] = ("isolated",)
+    background: str = "isolated"
 
     def __post_init__(self) -> None:
+        check_background(self.background)
         if self.trials < 1:
             raise ConfigError(f"trials must be >= 1, got {self.trials}")
         if self.workers < 1:
@@ -107,7 +113,7 @@ def run_success_table(config: TableConfig, progress: bool = True,
                       real: RealRates | None = None) -> SuccessTable:
     """Run every trial (in parallel when ``config.workers`` > 1) and tabulate."""
     ids = {a.name: a.action_id for a in ACTIONS}
-    specs = [TrialSpec(f, ids[a], t, config.seed)
+    specs = [TrialSpec(f, ids[a], t, config.seed, config.background)
              for f in config.foods for a in config.actions for t in range(config.trials)]
     results = map_trials(_outcome_and_reason, specs, config.workers, "success-table", progress)
     counts = {f: {a: {o: 0 for o in OUTCOMES} for a in config.actions} for f in config.foods}
@@ -142,6 +148,7 @@ def format_table(table: SuccessTable) -> str:
         agree = table.best_agrees(f)
         lines.append(f"{f:14s}" + "".join(cells) + f"   {'' if agree is None else agree}")
     mae = table.mae
-    lines.append(f"sim rate (counted, discarded)|real rate ({'+'.join(table.config.real_backgrounds)}"
-                 f" rows); MAE over cells with real data: {'-' if mae is None else f'{mae:.3f}'}")
+    lines.append(f"sim rate on {table.config.background} (counted, discarded)|real rate "
+                 f"({'+'.join(table.config.real_backgrounds)} rows); MAE over cells with real "
+                 f"data: {'-' if mae is None else f'{mae:.3f}'}")
     return "\n".join(lines)

@@ -1,8 +1,9 @@
-"""One independent attempt as a pure function of (food, action, seed, trial, config).
+"""One independent attempt as a pure function of (food, action, seed, trial, background, config).
 
-Used by the success table and the stress test: every trial gets a fresh world whose seed is
+Used by the success table and the benchmarks: every trial gets a fresh world whose seed is
 derived from the study seed and the trial's coordinates, so results do not depend on the number
-of worker processes or the order the trials run in.
+of worker processes or the order the trials run in. The background does not enter the seed: the
+same trial on another background samples the same item (placed where that background puts it).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ class TrialSpec:
     action_id: int
     trial: int
     study_seed: int
+    background: str = "isolated"
 
     @property
     def seed(self) -> int:
@@ -32,6 +34,6 @@ class TrialSpec:
 
 
 def run_trial(spec: TrialSpec, config: AttemptConfig | None = None) -> AttemptRecord:
-    """Run the trial in a fresh world (the item placed on a bare plate)."""
-    sim = Simulator(spec.food, spec.seed, config)
+    """Run the trial in a fresh world (the item placed on ``spec.background``)."""
+    sim = Simulator(spec.food, spec.seed, config, spec.background)
     return sim.attempt(ACTIONS[spec.action_id])

@@ -2,8 +2,10 @@ import json
 
 import pytest
 
+from biteband_sim.cli import main
+from biteband_sim.errors import InvalidChoice
 from biteband_sim.evaluation.success_table import TableConfig, run_success_table
-from biteband_sim.evaluation.trials import TrialSpec
+from biteband_sim.evaluation.trials import TrialSpec, run_trial
 
 
 def test_each_trial_has_its_own_seed_from_the_study_seed_and_its_coordinates():
@@ -32,3 +34,36 @@ def test_the_json_carries_rates_counts_discards_real_rates_and_the_mae():
     assert out["real"]["apple"]["VS-90"] == pytest.approx(1.0)
     rate = out["rates"]["apple"]["VS-90"]
     assert out["mae"] == pytest.approx(abs(rate - 1.0))
+
+
+def test_a_trial_on_another_background_samples_the_same_item_where_that_background_puts_it():
+    bare = run_trial(TrialSpec("banana", 0, 0, 0))
+    bed = run_trial(TrialSpec("banana", 0, 0, 0, "lettuce"))
+    assert bare.background == "isolated" and bed.background == "lettuce"
+    assert bed.food_mass_kg == bare.food_mass_kg  # the same coin, from the same seed
+
+
+def test_a_table_on_the_rim_is_scored_against_the_real_rim_rows_by_default(capsys):
+    args = ["success-table", "--foods", "apple", "--actions", "VS-0", "--trials", "1",
+            "--background", "wall", "--json", "--no-progress"]
+    assert main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["config"]["background"] == "wall"
+    assert out["real_backgrounds"] == ["wall"]
+    assert out["real"]["apple"]["VS-0"] == pytest.approx(0.2)  # 2 of 10 against the rim
+    assert main([*args, "--real-backgrounds", "all"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["real_backgrounds"] == ["isolated", "wall", "lettuce"]
+    assert out["real"]["apple"]["VS-0"] == pytest.approx(16 / 30)
+
+
+@pytest.mark.parametrize("flag,bad", [("--background", "moon"), ("--real-backgrounds", "sea")])
+def test_the_table_refuses_an_unknown_background_in_one_line(capsys, flag, bad):
+    assert main(["success-table", "--foods", "apple", flag, bad]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and bad in err[0] and "lettuce" in err[0]
+
+
+def test_table_config_refuses_an_unknown_background():
+    with pytest.raises(InvalidChoice, match="wall"):
+        TableConfig(foods=("apple",), background="moon")
