@@ -39,6 +39,7 @@ from biteband_sim.physics.hold_kernel import (
     KEEP_ACROSS, KEEP_ALONG, N_OUT, TEARS, TORQUE, TORQUE_CAPS, hold_load)
 from biteband_sim.physics.skewer_kernel import RELEASED, channel_geometry
 from biteband_sim.scene import collision
+from biteband_sim.scene.background import LEAF_HEIGHT_M
 from biteband_sim.scene.compose import SKEWER_WELD, SceneNames
 from biteband_sim.scene.fork import (
     TINE_LENGTH_M,
@@ -408,7 +409,9 @@ class SkewerModel:
             R = data.geom_xmat[g].reshape(3, 3)
             d = R.T @ (ahead_world - data.geom_xpos[g])
             a, b, c = self.model.geom_size[g]
-            if (d[0] / a) ** 2 + (d[1] / b) ** 2 + (d[2] / c) ** 2 <= 1.0:
+            # In the leaf's dome, the part of its ellipsoid above the plate's surface.
+            if d[2] > c - LEAF_HEIGHT_M and \
+                    (d[0] / a) ** 2 + (d[1] / b) ** 2 + (d[2] / c) ** 2 <= 1.0:
                 return True
         return False
 

@@ -2,8 +2,8 @@
 
 - ``isolated``: the item alone near the plate centre (as ``FoodType.sample`` places it).
 - ``wall``: the item pushed against the plate rim, its major axis roughly along the rim.
-- ``lettuce``: the item on a bed of lettuce leaves: static, thin, slightly compliant ellipsoids
-  on the plate well, coloured and speckled like lettuce. The leaves are support geoms (an item
+- ``lettuce``: the item on a bed of lettuce leaves: static, low, slightly compliant domes (the
+  caps of ellipsoids sunk into the plate) on the plate well, coloured and speckled like lettuce. The leaves are support geoms (an item
   resting on them is "on the support" for outcome classification).
 
 A ``BackgroundLayout`` is sampled from a seeded generator (leaf sizes, positions, shades, the
@@ -28,10 +28,17 @@ if TYPE_CHECKING:  # the CLI imports this module for its names: keep mujoco out 
 BACKGROUNDS = ("isolated", "wall", "lettuce")
 
 # Lettuce leaves: a romaine / butterhead leaf blade is ~0.3-0.5 mm thick, but a loose bed of a
-# few crumpled leaves stands a few mm high; modelled as flattened ellipsoids 2.5 mm high
-# (semi-axis 1.25 mm) under the item, with a soft contact (they give a little under the fork).
-LEAF_HALF_THICKNESS_M = 0.00125
-LEAF_SEMI_AXES_RANGE_M = ((0.040, 0.060), (0.026, 0.040))  # (major, minor) semi-axis ranges
+# few crumpled leaves stands a few mm high; modelled as low domes LEAF_HEIGHT_M high under the
+# item, with a soft contact (they give a little under the fork). Each dome is the cap of an
+# ellipsoid whose centre lies LEAF_SINK_M below the plate's surface, inside the static plate.
+# A thin ellipsoid lying on the plate (2.5 mm, as the leaves were) fails for a soft contact:
+# a falling leaf item sinks 2 mm into it, past its mid-plane, where the smallest way out of the
+# overlap is downwards, and the contacts drove the item through the plate (4 spinach leaves in
+# the 5,000-attempt stress run over all backgrounds). With the mid-plane 7.5 mm below the
+# plate's surface, an item above the plate is always pushed up.
+LEAF_HEIGHT_M = 0.0025
+LEAF_SINK_M = 0.0075
+LEAF_SEMI_AXES_RANGE_M = ((0.040, 0.060), (0.026, 0.040))  # footprint (major, minor) semi-axes
 N_LEAVES_RANGE = (4, 6)
 LEAF_SCATTER_M = 0.03  # leaves' centres lie within this radius of the bed centre
 LEAF_SOLREF = (0.03, 1.0)  # softer than the ceramic's default (0.02, 1)
@@ -51,12 +58,15 @@ WALL_ANGLE_RANGE_RAD = (0.35 * np.pi, 1.65 * np.pi)
 
 @dataclass(frozen=True)
 class Leaf:
-    """One lettuce leaf: an ellipsoid lying flat on the plate well.
+    """One lettuce leaf: a low dome on the plate well, the cap of a sunk ellipsoid.
 
     Attributes:
         centre_xy_m: (x, y) in the plate frame [m].
         yaw_rad: major axis yaw [rad].
-        semi_axes_m: (a, b, c) ellipsoid semi-axes [m] (c: half thickness).
+        semi_axes_m: (a, b, c) semi-axes of the ellipsoid [m], whose centre lies
+            ``LEAF_SINK_M`` below the plate's surface: c = LEAF_SINK_M + LEAF_HEIGHT_M, and
+            (a, b) are stretched so that the dome it shows above the plate has the sampled
+            footprint (``footprint_m``).
         rgb: colour 0..1.
     """
 
@@ -64,6 +74,17 @@ class Leaf:
     yaw_rad: float
     semi_axes_m: tuple[float, float, float]
     rgb: tuple[float, float, float]
+
+    @property
+    def footprint_m(self) -> tuple[float, float]:
+        """Semi-axes of the dome's outline on the plate's surface [m]."""
+        a, b, _ = self.semi_axes_m
+        return a * _FOOTPRINT_SHRINK, b * _FOOTPRINT_SHRINK
+
+
+# The ellipsoid's section at the plate's surface, LEAF_SINK_M above its centre, relative to its
+# equator: sqrt(1 - (sink / c)^2).
+_FOOTPRINT_SHRINK = float(np.sqrt(1.0 - (LEAF_SINK_M / (LEAF_SINK_M + LEAF_HEIGHT_M)) ** 2))
 
 
 @dataclass(frozen=True)
@@ -84,7 +105,7 @@ class BackgroundLayout:
     @property
     def bed_height_m(self) -> float:
         """Height of the support surface under the item above the plate well [m]."""
-        return 2.0 * LEAF_HALF_THICKNESS_M if self.leaves else 0.0
+        return LEAF_HEIGHT_M if self.leaves else 0.0
 
 
 def check_background(name: str) -> str:
@@ -120,7 +141,8 @@ def sample_layout(name: str, rng: np.random.Generator) -> BackgroundLayout:
         rgb = tuple(float(np.clip(c * shade, 0.0, 1.0)) for c in LEAF_RGB)
         leaves.append(Leaf((float(r * np.cos(phi)), float(r * np.sin(phi))),
                            float(rng.uniform(0.0, np.pi)),
-                           (float(a), float(b), LEAF_HALF_THICKNESS_M), rgb))  # type: ignore[arg-type]
+                           (float(a / _FOOTPRINT_SHRINK), float(b / _FOOTPRINT_SHRINK),
+                            LEAF_SINK_M + LEAF_HEIGHT_M), rgb))  # type: ignore[arg-type]
     return BackgroundLayout(name, leaves=tuple(leaves))
 
 
@@ -167,8 +189,10 @@ def add_background(spec: "mujoco.MjSpec", layout: BackgroundLayout, plate_surfac
     for k, leaf in enumerate(layout.leaves):
         a, b, c = leaf.semi_axes_m
         half = 0.5 * leaf.yaw_rad
-        # Each leaf a hair higher than the last, so overlapping leaves do not z-fight.
-        z = plate_surface_z_m + c + 1e-5 * k
+        # The dome's top LEAF_HEIGHT_M above the plate, the rest of the ellipsoid inside the
+        # static plate (static geoms do not collide). Each leaf a hair higher than the last, so
+        # overlapping leaves do not z-fight.
+        z = plate_surface_z_m + LEAF_HEIGHT_M - c + 1e-5 * k
         name = f"lettuce_leaf{k}"
         spec.worldbody.add_geom(
             name=name, type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[a, b, c],

@@ -64,7 +64,8 @@ def test_the_monitor_flags_an_item_sunk_into_a_leaf_of_the_lettuce_bed():
     leaf = sim.model.geom(sim.scene.names.soft_support_geoms[0]).id
     food = sim.model.body(sim.scene.names.food_body)
     qadr = sim.model.jnt_qposadr[food.jntadr[0]]
-    d.qpos[qadr:qadr + 3] = d.geom_xpos[leaf]  # the item's centre in the leaf's middle
+    # The item's centre inside the leaf's dome, 1 mm above the plate (its top is 2.5 mm up).
+    d.qpos[qadr:qadr + 3] = [*d.geom_xpos[leaf][:2], sim.scene.plate_surface_z_m + 0.001]
     mujoco.mj_kinematics(sim.model, d)
     monitor.log_step(d, np.zeros(6), "hold")
     assert monitor.item_tunnelled
@@ -121,3 +122,20 @@ def test_an_item_pressed_on_or_landing_on_the_plate_gets_a_shallow_contact(food,
     assert not monitor.item_tunnelled
     assert deepest_m[0] > -0.005, deepest_m[0]
     assert fastest_m_s[0] < 2.0, fastest_m_s[0]
+
+
+# The four attempts of the 5,000-attempt stress run over all three backgrounds (seed 0) in which
+# a spinach leaf slipping off the fork fell onto the lettuce bed, sank past the mid-plane of the
+# thin bed leaves and was driven through the plate. The bed's leaves are now domes whose
+# ellipsoids lie deep in the plate (``scene/background.py``).
+SUNK_THROUGH_THE_BED = [41, 633, 1764, 2916]
+
+
+@pytest.mark.parametrize("index", SUNK_THROUGH_THE_BED)
+def test_a_leaf_falling_onto_the_lettuce_bed_stays_above_the_plate(index):
+    from biteband_sim.foods import FOOD_NAMES
+
+    res = _one((index, 0, FOOD_NAMES, ("isolated", "wall", "lettuce")))
+    assert (res.food, res.background) == ("spinach", "lettuce")
+    assert res.crash is None and res.reason
+    assert not res.item_tunnelled and not res.tines_in_plate
