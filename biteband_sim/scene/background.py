@@ -48,6 +48,7 @@ LEAF_FRICTION = 0.6  # wet leaf on ceramic; the item's own friction wins (its ge
 LEAF_RGB = (0.42, 0.66, 0.22)
 LEAF_SHADE_JITTER = 0.08
 LEAF_MARK_RGB = (0.72, 0.86, 0.48)
+LEAF_TEXREPEAT = 3.0  # speckle texture repeats across a leaf
 # The item sits on the bed this close to the plate centre [m].
 LETTUCE_ITEM_OFFSET_M = 0.008
 # Wall: gap between the item and the foot of the rim [m]; yaw spread about the rim tangent.
@@ -182,7 +183,10 @@ def add_background(spec: "mujoco.MjSpec", layout: BackgroundLayout, plate_surfac
                      random=0.25, rgb1=[1.0, 1.0, 1.0], rgb2=[1.0, 1.0, 1.0],
                      markrgb=[m / c for m, c in zip(LEAF_MARK_RGB, LEAF_RGB)], width=64,
                      height=64)
-    material = spec.add_material(name="lettuce", texrepeat=[3.0, 3.0], specular=0.3,
+    # The texture spans the whole ellipsoid: repeat it more, so the dome shows the speckle of
+    # the leaf it models.
+    repeat = LEAF_TEXREPEAT / _FOOTPRINT_SHRINK
+    material = spec.add_material(name="lettuce", texrepeat=[repeat, repeat], specular=0.3,
                                  shininess=0.4)
     material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "lettuce_speckle"
     names = []
