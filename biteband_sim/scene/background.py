@@ -3,8 +3,9 @@
 - ``isolated``: the item alone near the plate centre (as ``FoodType.sample`` places it).
 - ``wall``: the item pushed against the plate rim, its major axis roughly along the rim.
 - ``lettuce``: the item on a bed of lettuce leaves: static, low, slightly compliant domes (the
-  caps of ellipsoids sunk into the plate) on the plate well, coloured and speckled like lettuce. The leaves are support geoms (an item
-  resting on them is "on the support" for outcome classification).
+  caps of ellipsoids sunk into the plate) on the plate well, coloured and speckled like lettuce.
+  The leaves are support geoms (an item resting on them is "on the support" for outcome
+  classification).
 
 A ``BackgroundLayout`` is sampled from a seeded generator (leaf sizes, positions, shades, the
 wall's side) and is then a fixed part of the world; ``add_background`` puts its geoms into a

@@ -70,8 +70,9 @@ def test_each_bed_leaf_is_a_dome_on_the_plate_whose_ellipsoid_lies_deep_in_the_p
         assert sim.data.geom_xpos[g][2] < surface - LEAF_SINK_M + 1e-4  # the mid-plane
         # The dome's outline on the plate is a footprint of the sampled size.
         shrink = np.sqrt(1.0 - ((surface - sim.data.geom_xpos[g][2]) / c) ** 2)
-        assert LEAF_SEMI_AXES_RANGE_M[0][0] - 1e-4 <= a * shrink <= LEAF_SEMI_AXES_RANGE_M[0][1] + 1e-4
-        assert LEAF_SEMI_AXES_RANGE_M[1][0] - 1e-4 <= b * shrink <= LEAF_SEMI_AXES_RANGE_M[1][1] + 1e-4
+        (lo_a, hi_a), (lo_b, hi_b) = LEAF_SEMI_AXES_RANGE_M
+        assert lo_a - 1e-4 <= a * shrink <= hi_a + 1e-4
+        assert lo_b - 1e-4 <= b * shrink <= hi_b + 1e-4
 
 
 @pytest.mark.parametrize("food", ["spinach", "kale"])
