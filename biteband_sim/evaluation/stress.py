@@ -1,8 +1,8 @@
 """The stress test: many attempts with random foods, strategies, sizes and poses.
 
 Each attempt is watched at every control tick for non-finite state, MuJoCo warnings, an item
-that tunnelled through the plate (or, on the lettuce bed, into one of the bed's leaves), and tine
-tips that ended up inside the plate; a crash (any exception) is caught and counted with its
+that tunnelled through the plate (or, on the lettuce bed, deep into one of the bed's leaves),
+and tine tips that ended up inside the plate; a crash (any exception) is caught and counted with its
 message. Each attempt is still classified with the simulator's own outcome and reason. The
 attempts run on the bare plate unless more backgrounds are named: then each attempt draws one.
 """
@@ -78,11 +78,12 @@ class _Monitor:
         self._tips_fork = tine_tips_in_fork_m()  # (4, 3)
         self._centre = np.asarray(sim.scene.plate_centre_xy_m)
         self._surface = sim.scene.plate_surface_z_m
-        # The lettuce bed's leaves (ellipsoids): world -> unit-sphere maps, fixed geoms.
-        self._bed: list[tuple[int, np.ndarray]] = []
+        # The lettuce bed's leaves: (geom, its ellipsoid's semi-axes), fixed geoms.
+        self._bed: list[tuple[int, tuple[float, float, float]]] = []
         for g in n.soft_support_geoms:
             gid = m.geom(g).id
-            self._bed.append((gid, np.asarray(m.geom_size[gid], dtype=float)))
+            a, b, c = (float(v) for v in m.geom_size[gid])
+            self._bed.append((gid, (a, b, c)))
         self.non_finite = False
         self.item_tunnelled = False
         self.tines_in_plate = False
@@ -104,10 +105,13 @@ class _Monitor:
             self.tines_in_plate = True
 
     def _in_bed_leaf(self, data: mujoco.MjData, p: np.ndarray) -> bool:
-        """The item's centre inside one of the lettuce bed's leaves: it sank through the bed."""
-        for gid, semi_axes in self._bed:
-            local = data.geom_xmat[gid].reshape(3, 3).T @ (p - data.geom_xpos[gid])
-            if float(np.sum((local / semi_axes) ** 2)) <= 1.0:
+        """The item's centre deeper than the plate's limit below the surface of one of the
+        lettuce bed's leaves (a dome that gives a little: a leaf item pressed onto it sinks
+        into its soft contact by about a millimetre, as into the plate)."""
+        for gid, (a, b, c) in self._bed:
+            x, y, z = (data.geom_xmat[gid].reshape(3, 3).T @ (p - data.geom_xpos[gid])).tolist()
+            inside = 1.0 - (x / a) ** 2 - (y / b) ** 2
+            if inside > 0.0 and c * float(np.sqrt(inside)) - z > PLATE_PENETRATION_LIMIT_M:
                 return True
         return False
 

@@ -139,3 +139,19 @@ def test_a_leaf_falling_onto_the_lettuce_bed_stays_above_the_plate(index):
     assert (res.food, res.background) == ("spinach", "lettuce")
     assert res.crash is None and res.reason
     assert not res.item_tunnelled and not res.tines_in_plate
+
+
+# Leaves pressed into the bed's soft domes by about a millimetre, as into the plate (the replay
+# of that run's bed attempts on the domes): a centre inside a dome but within the plate's limit
+# of its surface is not counted as tunnelled.
+PRESSED_INTO_THE_BED = [804, 2629]
+
+
+@pytest.mark.parametrize("index", PRESSED_INTO_THE_BED)
+def test_a_leaf_pressed_into_the_soft_bed_is_not_counted_as_tunnelled(index):
+    from biteband_sim.foods import FOOD_NAMES
+
+    res = _one((index, 0, FOOD_NAMES, ("isolated", "wall", "lettuce")))
+    assert res.background == "lettuce" and res.food in ("kale", "spinach")
+    assert res.crash is None and res.reason
+    assert not res.item_tunnelled
