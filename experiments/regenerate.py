@@ -15,7 +15,9 @@ from attempts must be rebuilt from them:
 
 Each step is a ``biteband`` (or script) command run in a subprocess; the chain stops at the first
 that fails. ``--from STEP`` resumes at a step (an experiment step interrupted mid-way keeps its
-finished trials: it runs with ``--resume``); ``--dry-run`` prints the commands only.
+finished trials: it runs with ``--resume``); ``--to STEP`` stops after a step (a chain longer
+than one sitting: e.g. the data set and checkpoints now, the study later with ``--from exp1``);
+``--dry-run`` prints the commands only.
 """
 
 from __future__ import annotations
@@ -89,6 +91,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seeds", type=int, default=30, help="trials per learner (default 30)")
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--from", dest="start", help="resume at this step")
+    p.add_argument("--to", dest="stop", help="stop after this step")
     p.add_argument("--preamble", type=Path, metavar="FILE",
                    help="text file placed under RESULTS.md's title (caveats of the runs)")
     p.add_argument("--dry-run", action="store_true", help="print the commands, run nothing")
@@ -104,12 +107,17 @@ def main(argv: list[str] | None = None) -> int:
         preamble = args.preamble.read_text().strip()
     steps = plan(args.data, args.runs, args.seeds, args.workers, preamble)
     names = [s.name for s in steps]
-    if args.start is not None:
-        if args.start not in names:
-            print(f"error: unknown step {args.start!r}; valid: {', '.join(names)}",
+    for option, name in (("--from", args.start), ("--to", args.stop)):
+        if name is not None and name not in names:
+            print(f"error: {option}: unknown step {name!r}; valid: {', '.join(names)}",
                   file=sys.stderr)
             return 2
-        steps = steps[names.index(args.start):]
+    first = names.index(args.start) if args.start is not None else 0
+    last = names.index(args.stop) if args.stop is not None else len(names) - 1
+    if last < first:
+        print(f"error: --to {args.stop} comes before --from {args.start}", file=sys.stderr)
+        return 2
+    steps = steps[first:last + 1]
     env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
     for step in steps:
         line = shlex.join(step.argv)
