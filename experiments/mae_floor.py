@@ -11,7 +11,9 @@ simulated rate differs from the real one by more than the two samples' noise (tw
 exact p < alpha), then the MAE that a simulator with the real robot's true rates would score
 over the same cells (the real rates drawn from their Beta posterior; ``--prior jeffreys`` or
 ``uniform``), how often it would meet ``--goal``, and how often it would score at least the
-table's MAE (``biteband_sim.evaluation.noise_floor``).
+table's MAE (``biteband_sim.evaluation.noise_floor``). For one table it also prints how well
+the real robot's own rows on the other backgrounds, and on all of them, predict the rows the
+table is scored against (``biteband_sim.evaluation.real_reference``).
 """
 
 from __future__ import annotations
@@ -30,7 +32,8 @@ from biteband_sim.evaluation.noise_floor import (
     perfect_simulator_floor,
     table_cells,
 )
-from biteband_sim.evaluation.pooled import pool_tables
+from biteband_sim.evaluation.pooled import pool_tables, table_background
+from biteband_sim.evaluation.real_reference import cross_background
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -54,6 +57,10 @@ def main(argv: list[str] | None = None) -> int:
         docs = [load_table(t) for t in args.tables]
         cells = table_cells(docs[0]) if len(docs) == 1 else pool_tables(docs)
         floor = perfect_simulator_floor(cells, args.draws, args.seed, args.prior)
+        reference = None
+        if len(docs) == 1 and list(docs[0].get("real_backgrounds", ["isolated"])) == [
+                table_background(docs[0])]:
+            reference = cross_background(cells, table_background(docs[0]))
         if args.json is not None:
             with atomic_write(args.json, "w") as fh:
                 json.dump(floor.to_json_dict(args.alpha), fh, indent=1)
@@ -61,6 +68,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 2
     print(format_floor(floor, args.alpha, args.goal))
+    if reference is not None:
+        print(reference.describe())
     return 0
 
 
