@@ -60,7 +60,10 @@ def main(argv: list[str] | None = None) -> int:
         reference = None
         if len(docs) == 1 and list(docs[0].get("real_backgrounds", ["isolated"])) == [
                 table_background(docs[0])]:
-            reference = cross_background(cells, table_background(docs[0]))
+            try:
+                reference = cross_background(cells, table_background(docs[0]))
+            except ConfigError:
+                pass  # no cell tried on another background: the floor alone is the answer
         if args.json is not None:
             with atomic_write(args.json, "w") as fh:
                 json.dump(floor.to_json_dict(args.alpha), fh, indent=1)

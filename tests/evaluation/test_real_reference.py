@@ -78,3 +78,14 @@ def test_the_floor_script_prints_the_reference_for_one_table_only(tmp_path, caps
     assert "prediction of its isolated rows, over the 1 cells" in capsys.readouterr().out
     assert module.main([str(path), str(wall_path), "--draws", "50"]) == 0
     assert "prediction of its" not in capsys.readouterr().out
+    # A table whose cells were tried on the bare plate only still gets its floor.
+    k, n = _counts("pineapple", "TV-0", "isolated")
+    only_bare = {**doc, "rates": {"pineapple": {"TV-0": 1.0}},
+                 "outcomes": {"pineapple": {"TV-0": {"success": 30, "failure": 0,
+                                                      "discarded": 0}}},
+                 "real": {"pineapple": {"TV-0": k / n}},
+                 "real_trials": {"pineapple": {"TV-0": n}}}
+    path.write_text(json.dumps(only_bare))
+    assert module.main([str(path), "--draws", "50"]) == 0
+    out = capsys.readouterr().out
+    assert "a perfect simulator's MAE" in out and "prediction of its" not in out
