@@ -58,10 +58,10 @@ def main(argv: list[str] | None = None) -> int:
         cells = table_cells(docs[0]) if len(docs) == 1 else pool_tables(docs)
         floor = perfect_simulator_floor(cells, args.draws, args.seed, args.prior)
         reference = None
-        if len(docs) == 1 and list(docs[0].get("real_backgrounds", ["isolated"])) == [
-                table_background(docs[0])]:
+        background = table_background(docs[0])
+        if len(docs) == 1 and list(docs[0].get("real_backgrounds", ["isolated"])) == [background]:
             try:
-                reference = cross_background(cells, table_background(docs[0]))
+                reference = cross_background(cells, background)
             except ConfigError:
                 pass  # no cell tried on another background: the floor alone is the answer
         if args.json is not None:
