@@ -30,6 +30,7 @@ from biteband_sim.actions import ACTIONS, parse_action
 from biteband_sim.errors import BitebandError, OutputPathError
 from biteband_sim.foods import FOOD_NAMES, get_food
 from biteband_sim.scene.background import BACKGROUNDS, check_background
+from biteband_sim.seed import check_seed
 
 if TYPE_CHECKING:
     from biteband_sim.runner.simulator import AttemptRecord, Simulator
@@ -144,6 +145,7 @@ def _run_attempt(args: argparse.Namespace) -> int:
         get_food(args.food)
         action = parse_action(args.action)
         check_background(args.background)
+        check_seed(args.seed)
         record_path = None
         if args.record is not None:
             from biteband_sim.recording import check_rrd_path  # no rerun import: cheap

@@ -40,6 +40,7 @@ from biteband_sim.atomic import atomic_write
 from biteband_sim.errors import ConfigError
 from biteband_sim.foods import FOOD_NAMES, get_food
 from biteband_sim.runner.simulator import Simulator
+from biteband_sim.seed import seed_arg
 
 # Goals of issue 2, section 8.
 GOAL_WALL_S_PER_ATTEMPT = 0.5
@@ -218,7 +219,7 @@ def run(cfg: BenchConfig) -> dict[str, Any]:
 
 def parse_args(argv: Sequence[str] | None = None) -> tuple[BenchConfig, Path | None]:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--seed", type=int, default=0, help="seed of every Simulator (default %(default)s)")
+    p.add_argument("--seed", type=seed_arg, default=0, help="seed of every Simulator (default %(default)s)")
     p.add_argument("--food", default="apple", choices=FOOD_NAMES, help="food (default %(default)s)")
     p.add_argument("--repeats", type=int, default=1, help="attempts per strategy (default %(default)s)")
     p.add_argument("--pin-cpu", type=int, default=None, help="pin the process to this CPU")

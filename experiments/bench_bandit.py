@@ -34,6 +34,7 @@ from biteband_sim.bandit import (
     pool_costs,
 )
 from biteband_sim.bandit.environment import BiteEnvironment
+from biteband_sim.seed import seed_arg
 
 N_ACTIONS = 6
 
@@ -177,7 +178,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--mabwiser-rounds-2048", type=int, default=BenchConfig.mabwiser_rounds_2048)
     parser.add_argument("--env-rounds", type=int, default=BenchConfig.env_rounds)
     parser.add_argument("--seeds", type=int, default=BenchConfig.seeds)
-    parser.add_argument("--seed", type=int, default=BenchConfig.seed)
+    parser.add_argument("--seed", type=seed_arg, default=BenchConfig.seed)
     parser.add_argument("--out", type=Path, default=Path("runs/bench_bandit"))
     parser.add_argument("--skip-quality", action="store_true")
     args = parser.parse_args(argv)

@@ -35,6 +35,7 @@ from biteband_sim.features.model import ModelConfig, SpanetLike
 from biteband_sim.features.synthetic import SyntheticDatasetConfig, draw_crop, write_synthetic_dataset
 from biteband_sim.features.train import TrainConfig, train_featurizer
 from biteband_sim.foods import FOOD_NAMES
+from biteband_sim.seed import seed_arg
 
 
 @dataclass(frozen=True)
@@ -126,7 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--keep", default=None, metavar="DIR",
                    help="write the drawn data set to DIR/attempts (reused if there) and the checkpoint to DIR/bench.pt")
     p.add_argument("--skip-training", action="store_true")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=seed_arg, default=0)
     p.add_argument("--out", type=Path, default=Path("runs/bench_featurizer"))
     args = p.parse_args(argv)
     config = BenchConfig(dim=args.dim, train_samples=args.train_samples, epochs=args.epochs,

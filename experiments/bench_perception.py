@@ -34,6 +34,7 @@ from biteband_sim.atomic import atomic_write  # noqa: E402
 from biteband_sim.errors import BitebandError, ConfigError  # noqa: E402
 from biteband_sim.foods import get_food  # noqa: E402
 from biteband_sim.scene.background import BACKGROUNDS  # noqa: E402
+from biteband_sim.seed import seed_arg  # noqa: E402
 
 GOAL_MS = 20.0
 # The arm is displaced by up to this much per joint before each view-pose move [rad] (about
@@ -98,7 +99,7 @@ def measure(cfg: PerceptionBenchConfig, food: str, background: str) -> dict[str,
 
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=seed_arg, default=0)
     p.add_argument("--repeats", type=int, default=30)
     p.add_argument("--foods", default="carrot,apple,broccoli,banana")
     p.add_argument("--core", type=int, default=0, help="CPU core to pin to (default 0)")

@@ -35,6 +35,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_attempt import _write_json_atomic  # noqa: E402
 
 from biteband_sim.foods import FOOD_NAMES  # noqa: E402
+from biteband_sim.seed import seed_arg  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
 DEFAULT_FOODS = ("apple", "banana", "carrot", "grape", "broccoli", "spinach", "cantaloupe",
@@ -108,7 +109,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help=f"commit, branch or tag; default {WORKTREE!r}: the checkout as it is")
     p.add_argument("--foods", default=",".join(DEFAULT_FOODS))
     p.add_argument("--rounds", type=int, default=4)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=seed_arg, default=0)
     p.add_argument("--out", type=Path)
     args = p.parse_args(argv)
     foods = tuple(f for f in args.foods.split(",") if f)

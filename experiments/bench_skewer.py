@@ -30,6 +30,7 @@ from biteband_sim.actions import ACTIONS, N_ACTIONS  # noqa: E402
 from biteband_sim.foods import FOOD_NAMES, get_food  # noqa: E402
 from biteband_sim.evaluation.parallel import map_trials  # noqa: E402
 from biteband_sim.evaluation.trials import TrialSpec, run_trial  # noqa: E402
+from biteband_sim.seed import seed_arg  # noqa: E402
 
 FULL_TABLE_ATTEMPTS = len(FOOD_NAMES) * N_ACTIONS * 30
 GOAL_FULL_TABLE_S = 600.0
@@ -60,7 +61,7 @@ def throughput(cfg: SkewerBenchConfig, workers: int) -> dict[str, float]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=seed_arg, default=0)
     p.add_argument("--ratio-foods", default=",".join(SkewerBenchConfig().ratio_foods))
     p.add_argument("--out", type=Path)
     args = p.parse_args(argv)

@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 from biteband_sim.errors import BitebandError
+from biteband_sim.seed import seed_arg
 
 
 def _ints(text: str) -> tuple[int, ...]:
@@ -29,7 +30,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--attempt-counts", type=_ints, default=None, help="e.g. 500,1000,2000,4000")
     p.add_argument("--dim", type=int, default=256, help="feature dimension of the study networks")
     p.add_argument("--epochs", type=int, default=3)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=seed_arg, default=0)
     args = p.parse_args(argv)
     try:
         from biteband_sim.dataset import AttemptDataset

@@ -34,6 +34,7 @@ from biteband_sim.evaluation.noise_floor import (
 )
 from biteband_sim.evaluation.pooled import pool_tables, table_background
 from biteband_sim.evaluation.real_reference import cross_background
+from biteband_sim.seed import seed_arg
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -41,7 +42,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("tables", type=Path, nargs="+",
                     help="a success-table JSON document, or one per background to pool")
     ap.add_argument("--draws", type=int, default=20000, help="posterior draws (default 20000)")
-    ap.add_argument("--seed", type=int, default=0, help="seed of the draws (default 0)")
+    ap.add_argument("--seed", type=seed_arg, default=0, help="seed of the draws (default 0)")
     ap.add_argument("--prior", default="jeffreys", choices=sorted(PRIORS),
                     help="Beta prior of a real cell's rate (default jeffreys)")
     ap.add_argument("--alpha", type=float, default=0.05,

@@ -29,6 +29,7 @@ from biteband_sim.evaluation.parallel import map_trials
 from biteband_sim.evaluation.pre_puncture import probe_trial, summarize
 from biteband_sim.evaluation.trials import TrialSpec
 from biteband_sim.foods import FOOD_NAMES
+from biteband_sim.seed import seed_arg
 
 
 def _fmt(x: object, spec: str) -> str:
@@ -40,7 +41,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--foods", default="banana,cantaloupe,bell_pepper,apple")
     ap.add_argument("--actions", default="TA-0,TA-90,VS-0")
     ap.add_argument("--trials", type=int, default=10)
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--seed", type=seed_arg, default=0)
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--json", type=Path, help="also write the summary here (atomically)")
     args = ap.parse_args(argv)

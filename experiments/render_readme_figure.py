@@ -15,12 +15,13 @@ from biteband_sim.actions import parse_action
 from biteband_sim.atomic import atomic_write
 from biteband_sim.primitives.types import Phase
 from biteband_sim.runner.simulator import Simulator
+from biteband_sim.seed import seed_arg
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=Path("docs/img/scene.png"))
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=seed_arg, default=0)
     args = parser.parse_args(argv)
     from PIL import Image
 

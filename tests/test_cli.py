@@ -192,3 +192,8 @@ def test_attempt_refuses_an_unknown_background_in_one_line(capsys):
     assert main(["attempt", "--food", "apple", "--action", "VS-0", "--background", "moon"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "isolated, wall, lettuce" in err[0]
+
+
+def test_attempt_refuses_a_negative_seed_in_one_line_before_simulating(capsys, no_simulation):
+    assert main(["attempt", "--food", "apple", "--action", "VS-0", "--seed", "-1"]) == 2
+    assert "seed must be an integer >= 0, got -1" in _one_line(capsys.readouterr().err)

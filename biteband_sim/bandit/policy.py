@@ -32,6 +32,7 @@ import numpy as np
 from biteband_sim.bandit._validate import check_action, check_cost, check_phi, check_prob
 from biteband_sim.bandit.oracle import OracleConfig, RegressionOracle
 from biteband_sim.errors import ConfigError
+from biteband_sim.seed import check_seed
 
 # Scores within this relative distance of the minimum count as tied: equal-by-symmetry scores
 # can differ in the last bits after different summation orders.
@@ -49,9 +50,7 @@ def make_generator(seed: SeedLike) -> np.random.Generator:
         return seed
     if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
         raise ConfigError(f"seed must be a non-negative int or np.random.Generator, got {seed!r}")
-    if int(seed) < 0:
-        raise ConfigError(f"seed must be a non-negative int, got {int(seed)}")
-    return np.random.default_rng(int(seed))
+    return np.random.default_rng(check_seed(seed))
 
 
 def argmin_mask(scores: np.ndarray) -> np.ndarray:

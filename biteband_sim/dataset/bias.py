@@ -33,6 +33,7 @@ import numpy as np
 from biteband_sim.bandit.errors import DatasetError
 from biteband_sim.dataset.names import N_ACTIONS
 from biteband_sim.dataset.reader import AttemptDataset
+from biteband_sim.seed import check_seed
 from biteband_sim.errors import ConfigError
 
 ESTIMATORS = ("herding", "dr")
@@ -79,6 +80,7 @@ def measure_bias(ds: AttemptDataset, replicates: int = DEFAULT_REPLICATES,
 
     if replicates < 2:
         raise ConfigError(f"replicates must be >= 2, got {replicates}")
+    check_seed(seed)
     if not ds.manifest.all_actions:
         raise DatasetError(f"{ds.root} was collected without --all-actions: no true losses to "
                            "compare with")

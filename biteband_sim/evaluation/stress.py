@@ -23,6 +23,7 @@ from biteband_sim.runner.simulator import AttemptConfig, Simulator
 from biteband_sim.scene.background import check_background, depth_below_dome_m, in_leaf_frame
 from biteband_sim.scene.environment import PLATE_WELL_RADIUS_M
 from biteband_sim.scene.fork import tine_tips_in_fork_m
+from biteband_sim.seed import check_seed
 
 # A tip or an item centre deeper than this below the plate's surface, inside the well, is in
 # the ceramic: contact penetration of a few tenths of a mm is normal, a millimetre is not.
@@ -41,6 +42,7 @@ class StressConfig:
     def __post_init__(self) -> None:
         if self.attempts < 1 or self.workers < 1:
             raise ConfigError("attempts and workers must be >= 1")
+        check_seed(self.seed)
         if not self.backgrounds:
             raise ConfigError("backgrounds must name at least one background")
         for b in self.backgrounds:

@@ -25,6 +25,7 @@ from biteband_sim.evaluation.proportions import wilson_interval
 from biteband_sim.evaluation.trials import TrialSpec, run_trial
 from biteband_sim.foods import FOOD_NAMES
 from biteband_sim.scene.background import BACKGROUNDS, check_background
+from biteband_sim.seed import check_seed
 
 OUTCOMES = ("success", "failure", "discarded")
 
@@ -41,6 +42,7 @@ class TableConfig:
 
     def __post_init__(self) -> None:
         check_background(self.background)
+        check_seed(self.seed)
         for food in self.foods:
             if food not in FOOD_NAMES:
                 raise InvalidChoice("food", food, FOOD_NAMES)

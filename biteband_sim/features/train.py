@@ -43,6 +43,7 @@ from biteband_sim.features.inputs import depth_mm_to_m, to_tensor
 from biteband_sim.features.model import ModelConfig, SpanetLike, count_parameters
 from biteband_sim.features.targets import dr_success_targets, masked_mse, placeholder_log, usable_rows
 from biteband_sim.foods import FOOD_NAMES
+from biteband_sim.seed import check_seed
 
 _EVAL_BATCH = 256
 
@@ -90,6 +91,7 @@ class TrainConfig:
         for food in self.exclude:
             if food not in FOOD_NAMES:
                 raise InvalidChoice("food in --exclude", food, FOOD_NAMES)
+        check_seed(self.seed)
         if self.epochs < 1:
             raise ConfigError(f"epochs must be >= 1, got {self.epochs}")
         if self.batch_size < 2:

@@ -12,6 +12,7 @@ from biteband_sim.errors import ConfigError, InvalidChoice
 from biteband_sim.online import defaults
 from biteband_sim.online.learners import LearnerParams, check_learners
 from biteband_sim.online.schedule import block_schedule, cycle_schedule
+from biteband_sim.seed import check_seed
 
 EXPERIMENTS: tuple[str, ...] = ("exp1", "exp2")
 
@@ -70,8 +71,7 @@ class ExperimentConfig:
         block_schedule(self.blocks)  # validates foods and counts
         if self.seeds < 1:
             raise ConfigError(f"seeds must be >= 1, got {self.seeds}")
-        if self.seed < 0:
-            raise ConfigError(f"seed must be >= 0, got {self.seed}")
+        check_seed(self.seed)
         if self.max_tries_factor < 1 or self.stuck_discards < 1:
             raise ConfigError("max_tries_factor and stuck_discards must be >= 1")
         if self.pretrain_foods and self.logged is None:

@@ -36,6 +36,7 @@ from biteband_sim.runner.observe import SceneObserver
 from biteband_sim.scene.background import check_background, place_item, sample_layout
 from biteband_sim.scene.compose import Scene, build_scene
 from biteband_sim.scene.ft_sensor import ForceTorqueSensor
+from biteband_sim.seed import check_seed
 
 # Positions the state machine targets are checked for reachability with this tolerance.
 REACH_TOLERANCE_M = 1e-3
@@ -169,7 +170,7 @@ class Simulator:
                  background: str = "isolated") -> None:
         self.food_type = food if isinstance(food, FoodType) else get_food(food)
         self.background = check_background(background)
-        self.seed = int(seed)
+        self.seed = check_seed(seed)
         self.config = config or AttemptConfig()
         root = np.random.SeedSequence(self.seed)
         # The first three streams predate perception and stay as they were.

@@ -124,3 +124,15 @@ def test_a_shared_generator_is_used_as_is():
     gen = np.random.default_rng(5)
     policy = Greedy(dim=2, seed=gen)
     assert policy.rng is gen
+
+
+@pytest.mark.parametrize("seed", [-1, True, 2.0])
+def test_a_policy_seed_must_be_an_integer_from_zero_up_or_a_generator(seed):
+    from biteband_sim.bandit.policy import make_generator
+    from biteband_sim.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="seed must be"):
+        make_generator(seed)
+    rng = np.random.default_rng(3)
+    assert make_generator(rng) is rng
+    assert make_generator(np.int64(4)).integers(1000) == np.random.default_rng(4).integers(1000)

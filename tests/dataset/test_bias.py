@@ -10,6 +10,7 @@ from biteband_sim.bandit.errors import DatasetError
 from biteband_sim.dataset import AttemptDataset
 from biteband_sim.dataset.bias import measure_bias
 from biteband_sim.dataset.synthetic import write_synthetic
+from biteband_sim.errors import ConfigError
 
 
 @pytest.fixture(scope="module")
@@ -44,3 +45,9 @@ def test_without_true_losses_bias_is_refused(tmp_path: Path) -> None:
     root = write_synthetic(tmp_path / "ds", units_per=6, all_actions=False)
     with pytest.raises(DatasetError, match="without --all-actions"):
         measure_bias(AttemptDataset.open(root))
+
+
+def test_a_negative_seed_is_refused(tmp_path: Path) -> None:
+    root = write_synthetic(tmp_path / "ds", units_per=6, all_actions=True)
+    with pytest.raises(ConfigError, match="integer >= 0"):
+        measure_bias(AttemptDataset.open(root), seed=-1)

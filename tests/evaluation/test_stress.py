@@ -155,3 +155,14 @@ def test_a_leaf_pressed_into_the_soft_bed_is_not_counted_as_tunnelled(index):
     assert res.background == "lettuce" and res.food in ("kale", "spinach")
     assert res.crash is None and res.reason
     assert not res.item_tunnelled
+
+
+def test_stress_refuses_a_negative_seed_in_one_line():
+    with pytest.raises(ConfigError, match="integer >= 0"):
+        StressConfig(attempts=1, seed=-1)
+
+
+def test_stress_cli_names_the_seed_in_its_one_line_error(capsys):
+    assert main(["stress", "--attempts", "1", "--seed", "-4"]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [
+        "biteband: error: seed must be an integer >= 0, got -4"]

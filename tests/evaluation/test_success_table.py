@@ -81,3 +81,17 @@ def test_table_config_refuses_an_unknown_food_action_or_real_background(field, b
 def test_table_config_needs_real_rows_to_score_against():
     with pytest.raises(ConfigError, match="isolated"):
         TableConfig(foods=("apple",), real_backgrounds=())
+
+
+@pytest.mark.parametrize("command", [["success-table", "--foods", "apple"],
+                                     ["best-sets", "--foods", "apple"]])
+def test_a_negative_seed_is_refused_in_one_line_before_any_attempt(capsys, monkeypatch, command):
+    def tripwire(*args, **kwargs):
+        raise AssertionError("an attempt was run")
+
+    monkeypatch.setattr("biteband_sim.evaluation.success_table.map_trials", tripwire)
+    assert main([*command, "--trials", "1", "--seed", "-3"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["biteband: error: seed must be an integer >= 0, got -3"]
+    with pytest.raises(ConfigError, match="integer >= 0"):
+        TableConfig(foods=("apple",), seed=-1)

@@ -76,7 +76,8 @@ def test_excluding_every_food_is_refused(tiny_dataset):
 
 
 @pytest.mark.parametrize("kw", [dict(epochs=0), dict(batch_size=1), dict(val_fraction=0.0),
-                                dict(val_fraction=1.0), dict(max_train=1), dict(num_threads=0), dict(dim=0)])
+                                dict(val_fraction=1.0), dict(max_train=1), dict(num_threads=0), dict(dim=0),
+                                dict(seed=-1)])
 def test_invalid_training_config_is_refused(kw):
     with pytest.raises(ConfigError):
         TrainConfig(**kw)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from biteband_sim.actions import parse_action
-from biteband_sim.errors import InvalidChoice
+from biteband_sim.errors import ConfigError, InvalidChoice
 from biteband_sim.perception.config import PerceptionConfig
 from biteband_sim.runner.simulator import AttemptConfig, Simulator
 
@@ -95,3 +95,12 @@ def test_an_ik_without_solution_mid_motion_ends_the_attempt_as_a_planning_failur
     record = sim.attempt(parse_action("VS-0"))
     assert record.outcome in ("discarded", "failure")
     assert "ik_failed" in record.reason
+
+
+def test_a_negative_seed_is_refused_before_a_world_is_built(monkeypatch):
+    def tripwire(*args, **kwargs):
+        raise AssertionError("a scene was built")
+
+    monkeypatch.setattr("biteband_sim.runner.simulator.build_scene", tripwire)
+    with pytest.raises(ConfigError, match="^seed must be an integer >= 0, got -1$"):
+        Simulator("apple", -1)
