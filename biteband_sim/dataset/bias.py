@@ -33,8 +33,8 @@ import numpy as np
 from biteband_sim.bandit.errors import DatasetError
 from biteband_sim.dataset.names import N_ACTIONS
 from biteband_sim.dataset.reader import AttemptDataset
-from biteband_sim.seed import check_seed
 from biteband_sim.errors import ConfigError
+from biteband_sim.seed import check_seed
 
 ESTIMATORS = ("herding", "dr")
 DEFAULT_REPLICATES = 200
