@@ -1,29 +1,61 @@
-"""Write experiments/RESULTS.md from finished run folders (summary.json + figures).
+"""Write experiments/RESULTS.md from finished run folders (summary.json, config.json, figures).
 
-    python experiments/write_results.py --run runs/exp1 --run runs/exp2_banana \
-        --command "biteband exp1 --seeds 5 --workers 2" --command "..." [--out experiments]
+    python experiments/write_results.py --run runs/exp1_n30 --run runs/exp2_banana \
+        --run runs/exp2_carrot [--command "..."] [--preamble "caveats"] [--out experiments]
 
-Copies each run's PNG figures to ``<out>/results/<run name>/`` and writes ``<out>/RESULTS.md``:
-per experiment the command that produced it, the cumulative-loss table with 95 % bootstrap
-intervals, convergence (Exp. 1) or the seen-food block (Exp. 2), the pairwise tests, and the
-table "paper claim / what the simulation shows / verdict" built from summary.json's
-``paper_claims``. Nothing is typed in by hand: rerun the experiments, rerun this script.
+Every figure in RESULTS.md is read from the run folders; nothing is typed in by hand. Per run the
+script reads ``summary.json`` and ``config.json`` and, when the folder has it,
+``attempts.parquet``, from which it counts the learners' choices (``choices.json``). It copies
+``summary.json``, ``config.json``, ``choices.json`` and the PNG figures to
+``<out>/results/<run name>/``, so the published folder is itself a run folder this script can
+read again: ``--run experiments/results/exp1_n30`` rewrites the same RESULTS.md without the
+(large, unshipped) attempts tables.
+
+RESULTS.md holds a generated preamble (per run: the inputs, the trials, the wall time, and the
+choices counted from the attempts), then per experiment the command that produced it, the
+cumulative-loss table with 95 % bootstrap intervals, convergence (Exp. 1), the paper's claims
+with their verdicts, and the figures. ``--preamble`` adds free text (caveats) under the title.
+
+The command shown for a run is ``--command`` if given, else the one its config.json recorded;
+either way machine paths are taken out (an absolute ``--out`` becomes ``runs/<run name>``, any
+other absolute path its file name), so RESULTS.md names no directory of the machine it ran on.
+A p-value that is undefined (a test of identical samples gives none: null or NaN) is written
+as "undefined" rather than failing.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
+import shlex
 import shutil
+import statistics
 import sys
 from pathlib import Path
 from typing import Any
 
+RUN_FILES = ("summary.json", "config.json")
+CHOICES = "choices.json"
+ACTION_NAMES = ("VS-0", "VS-90", "TV-0", "TV-90", "TA-0", "TA-90")  # ids 0..5 (actions.py)
+# The learner compared against greedy when both are in a run (paper Sec. V: LinUCB's bonus is
+# what should make it differ from greedy).
+AGREEMENT_PAIR = ("linucb", "greedy")
+
+
+# --- formatting ---------------------------------------------------------------------------------
 
 def _ci(v: dict[str, Any] | None) -> str:
     if not v:
         return "n/a"
     return f"{v['mean']:.1f} [{v['ci_low']:.1f}, {v['ci_high']:.1f}]"
+
+
+def _p(value: float | None) -> str:
+    """A p-value, or "undefined" when the test gave none (None, NaN)."""
+    if value is None or not math.isfinite(float(value)):
+        return "undefined"
+    return f"{float(value):.3f}"
 
 
 def _verdict(holds: bool | None) -> str:
@@ -32,8 +64,10 @@ def _verdict(holds: bool | None) -> str:
 
 def _shows(claim: dict[str, Any]) -> str:
     if "permutation_p" in claim:
-        return (f"mean difference {claim['mean_difference']:+.2f}, permutation p = "
-                f"{claim['permutation_p']:.3f}, Mann-Whitney p = {claim['mann_whitney_p']:.3f}")
+        diff = claim.get("mean_difference")
+        diff_text = "undefined" if diff is None or not math.isfinite(diff) else f"{diff:+.2f}"
+        return (f"mean difference {diff_text}, permutation p = {_p(claim['permutation_p'])}, "
+                f"Mann-Whitney p = {_p(claim.get('mann_whitney_p'))}")
     value = claim.get("value")
     if isinstance(value, dict) and "mean" in value:
         text = f"mean {_ci(value)}"
@@ -43,21 +77,204 @@ def _shows(claim: dict[str, Any]) -> str:
     return json.dumps(value)
 
 
-def section(run: Path, command: str, out: Path) -> str:
+def _n(count: Any, noun: str) -> str:
+    return f"{count} {noun}" + ("" if count == 1 else "s")
+
+
+def _share(k: int, n: int) -> str:
+    return f"{k} of {n}" + (f" ({k / n:.1%})" if n else "")
+
+
+# --- reading a run folder -----------------------------------------------------------------------
+
+def portable_command(command: str, run_name: str) -> str:
+    """``command`` with machine paths taken out: an absolute ``--out`` becomes
+    ``runs/<run_name>``, any other absolute path its last component."""
+    try:
+        tokens = shlex.split(command)
+    except ValueError:  # unbalanced quotes: leave the words as they are
+        tokens = command.split()
+    out = []
+    for i, tok in enumerate(tokens):
+        flag, eq, value = tok.partition("=") if tok.startswith("--") else ("", "", tok)
+        path = value if eq else tok
+        if path.startswith("/"):
+            after_out = flag == "--out" if eq else (i > 0 and tokens[i - 1] == "--out")
+            path = f"runs/{run_name}" if after_out else Path(path).name
+            tok = f"{flag}={path}" if eq else path
+        out.append(tok)
+    return shlex.join(out)
+
+
+def count_choices(rows: list[dict[str, Any]], best_sets: dict[str, list[str]]) -> dict[str, Any]:
+    """What the learners chose, counted from the attempts table's rows.
+
+    Returns ``{"per_learner": {learner: {food: {"tries", "in_best_set", "by_action"}}},
+    "agreement": {...} | None}``; a try is any row (discarded tries included). The agreement
+    counts, on every try of the pair's second learner, whether the first chose the same
+    strategy at the same seed and step.
+    """
+    per: dict[str, dict[str, dict[str, Any]]] = {}
+    for r in rows:
+        food = r["food"]
+        entry = per.setdefault(r["learner"], {}).setdefault(
+            food, {"tries": 0, "in_best_set": 0, "by_action": {a: 0 for a in ACTION_NAMES}})
+        name = ACTION_NAMES[int(r["action"])]
+        entry["tries"] += 1
+        entry["by_action"][name] += 1
+        entry["in_best_set"] += int(name in best_sets.get(food, ()))
+    agreement = None
+    a, b = AGREEMENT_PAIR
+    if a in per and b in per:
+        chosen = {(int(r["seed"]), int(r["step"])): (r["food"], int(r["action"]))
+                  for r in rows if r["learner"] == a}
+        by_food: dict[str, list[int]] = {}
+        for r in rows:
+            if r["learner"] == b:
+                same = chosen.get((int(r["seed"]), int(r["step"]))) == (r["food"], int(r["action"]))
+                counts = by_food.setdefault(r["food"], [0, 0])
+                counts[0] += int(same)
+                counts[1] += 1
+        agreement = {"learner": a, "reference": b,
+                     "per_food": {f: {"same": s, "tries": n} for f, (s, n) in by_food.items()}}
+    return {"per_learner": per, "agreement": agreement}
+
+
+def load_run(run: Path) -> dict[str, Any]:
+    """A run folder's documents: summary, config and the learners' choices (from
+    attempts.parquet when present, else from a published choices.json, else None).
+
+    Raises:
+        FileNotFoundError: summary.json or config.json is missing.
+    """
+    for name in RUN_FILES:
+        if not (run / name).is_file():
+            raise FileNotFoundError(f"{run} has no {name}")
     summary = json.loads((run / "summary.json").read_text())
     config = json.loads((run / "config.json").read_text())
-    name = run.name
-    fig_dir = out / "results" / name
-    fig_dir.mkdir(parents=True, exist_ok=True)
-    figs = []
-    for png in sorted(run.glob("*.png")):
-        shutil.copy2(png, fig_dir / png.name)
-        figs.append(f"results/{name}/{png.name}")
+    choices = None
+    if (run / "attempts.parquet").is_file():
+        import pyarrow.parquet as pq
+
+        rows = pq.read_table(run / "attempts.parquet",
+                             columns=["learner", "seed", "step", "food", "action"]).to_pylist()
+        choices = count_choices(rows, summary["best_sets"])
+    elif (run / CHOICES).is_file():
+        choices = json.loads((run / CHOICES).read_text())
+    return {"name": run.name, "path": run, "summary": summary, "config": config,
+            "choices": choices}
+
+
+def publish(run: dict[str, Any], out: Path) -> list[str]:
+    """Copy the run's documents and figures to ``out/results/<name>/``; returns the figures'
+    paths relative to ``out``."""
+    dest = out / "results" / run["name"]
+    dest.mkdir(parents=True, exist_ok=True)
+    src: Path = run["path"]
+    same = src.resolve() == dest.resolve()
+    figures = []
+    for png in sorted(src.glob("*.png")):
+        if not same:
+            shutil.copy2(png, dest / png.name)
+        figures.append(f"results/{run['name']}/{png.name}")
+    if not same:
+        for name in RUN_FILES:
+            shutil.copy2(src / name, dest / name)
+        if run["choices"] is not None:
+            (dest / CHOICES).write_text(json.dumps(run["choices"], indent=1) + "\n")
+    return figures
+
+
+# --- the document -------------------------------------------------------------------------------
+
+def _title(summary: dict[str, Any]) -> str:
+    return summary["experiment"] + (f" ({summary['food']})" if summary.get("food") else "")
+
+
+def _seeds(config: dict[str, Any]) -> Any:
+    return config.get("seeds", config.get("config", {}).get("seeds"))
+
+
+def _timing(summary: dict[str, Any]) -> str:
+    t = summary.get("timing")
+    if not t:
+        return "no timing recorded"
+    per_trial = [v for v in t.get("trial_wall_time_s", []) if v is not None]
+    text = f"{t['wall_time_s']:,.0f} s wall with {_n(t['workers'], 'worker')}"
+    if t.get("resumed_trials"):
+        text += f" for the trials run in that sitting ({t['resumed_trials']} taken from an earlier one)"
+    if per_trial:
+        text += (f"; {statistics.median(per_trial):.1f} s per trial on one core, median "
+                 f"({min(per_trial):.1f}-{max(per_trial):.1f} s)")
+    return text
+
+
+def _inputs(config: dict[str, Any]) -> str:
+    inputs = config.get("inputs", {})
+    parts = []
+    ck = inputs.get("checkpoint")
+    if ck:
+        parts.append(f"featurizer `{Path(ck['path']).name}` (d = {ck.get('dim')}, excluded: "
+                     f"{', '.join(ck.get('excluded_foods', [])) or 'none'})")
+    if inputs.get("logged"):
+        parts.append(f"pretraining data `{Path(inputs['logged']['path']).name}`")
+    if inputs.get("best_set_table"):
+        parts.append(f"best sets `{Path(inputs['best_set_table']['path']).name}`")
+    if config.get("package_version"):
+        parts.append(f"biteband-sim {config['package_version']}")
+    return "; ".join(parts) or "not recorded"
+
+
+def _choices_lines(run: dict[str, Any]) -> list[str]:
+    choices = run["choices"]
+    if choices is None:
+        return ["  - choices: not counted (the folder has no attempts.parquet or choices.json)"]
+    summary = run["summary"]
+    food = summary.get("food")
+    foods = [food] if food else list(summary["best_sets"])
+    lines = []
+    for f in foods:
+        best = ", ".join(summary["best_sets"].get(f, [])) or "none"
+        cells = []
+        for learner, per_food in choices["per_learner"].items():
+            e = per_food.get(f)
+            if e:
+                cells.append(f"{learner} {_share(e['in_best_set'], e['tries'])}")
+        lines.append(f"  - tries on {f} choosing its best set ({best}): " + "; ".join(cells))
+    agr = choices.get("agreement")
+    if agr:
+        cells = [f"{f} {_share(c['same'], c['tries'])}" for f, c in agr["per_food"].items()
+                 if f in foods]
+        lines.append(f"  - {agr['learner']} chose what {agr['reference']} chose (same seed and "
+                     f"try): " + "; ".join(cells))
+    return lines
+
+
+def preamble(runs: list[dict[str, Any]]) -> list[str]:
+    """The generated preamble: per run its inputs, trials, timing and counted choices."""
+    lines = ["Written by `python experiments/write_results.py` from the run folders of the "
+             "commands below; every figure here is read from them (`results/<run>/`: "
+             "`summary.json`, `config.json`, `choices.json` counted from `attempts.parquet`).", ""]
+    for run in runs:
+        s, c = run["summary"], run["config"]
+        learners = s["learners"]
+        trials = sum(int(e.get("trials", 0)) for e in learners.values())
+        completed = sum(int(e.get("completed_trials", 0)) for e in learners.values())
+        lines.append(f"- **{_title(s)}**: {_n(len(learners), 'learner')} x {_n(_seeds(c), 'seed')}, "
+                     f"{completed} of {trials} trials complete, "
+                     f"{s['counted_attempts_per_trial']} counted attempts per trial; "
+                     f"{_inputs(c)}; {_timing(s)}.")
+        lines += _choices_lines(run)
+    lines.append("")
+    return lines
+
+
+def section(run: dict[str, Any], command: str, figures: list[str]) -> str:
+    """One experiment's part of RESULTS.md."""
+    summary, config = run["summary"], run["config"]
     learners = summary["learners"]
-    seeds = config.get("seeds", config.get("config", {}).get("seeds"))
-    title = summary["experiment"] + (f" ({summary['food']})" if summary.get("food") else "")
-    lines = [f"## {title}", "", f"Command: `{command}`", "",
-             f"Seeds per learner: {seeds}. Counted attempts per trial: "
+    lines = [f"## {_title(summary)}", "", f"Command: `{command}`", "",
+             f"Seeds per learner: {_seeds(config)}. Counted attempts per trial: "
              f"{summary['counted_attempts_per_trial']}.", "",
              f"Best sets ({summary['best_set_definition']}): "
              + "; ".join(f"{f}: {', '.join(a)}" for f, a in summary["best_sets"].items()), ""]
@@ -81,31 +298,48 @@ def section(run: Path, command: str, out: Path) -> str:
     lines.append("")
     if summary.get("incomplete_trials"):
         lines += [f"Incomplete trials: {len(summary['incomplete_trials'])} (see summary.json).", ""]
-    lines += [f"![{Path(f).stem}]({f})" for f in figs] + [""]
+    lines += [f"![{Path(f).stem}]({f})" for f in figures] + [""]
     return "\n".join(lines)
+
+
+def render(runs: list[dict[str, Any]], commands: list[str], figures: list[list[str]],
+           note: str = "") -> str:
+    """The whole of RESULTS.md."""
+    parts = ["# Results: Experiments 1 and 2 in the simulator", ""]
+    if note:
+        parts += [note, ""]
+    parts += preamble(runs)
+    parts += [section(r, c, f) for r, c, f in zip(runs, commands, figures)]
+    return "\n".join(parts)
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--run", action="append", required=True, help="a finished run folder")
-    p.add_argument("--command", action="append", required=True,
-                   help="the command that produced the run (one per --run, same order)")
-    p.add_argument("--preamble", default="", help="text placed under the title")
+    p.add_argument("--command", action="append", default=None,
+                   help="the command that produced the run (one per --run, same order; "
+                        "default: the one its config.json recorded)")
+    p.add_argument("--preamble", default="", help="free text (caveats) placed under the title")
     p.add_argument("--out", default="experiments", help="folder of RESULTS.md")
     args = p.parse_args(argv)
-    if len(args.run) != len(args.command):
-        print("write_results: error: give one --command per --run", file=sys.stderr)
+    if args.command is not None and len(args.run) != len(args.command):
+        print("write_results: error: give one --command per --run, or none", file=sys.stderr)
         return 2
     out = Path(args.out)
-    parts = ["# Results: Experiments 1 and 2 in the simulator", "", args.preamble, ""]
-    for run, command in zip(args.run, args.command):
-        run_path = Path(run)
-        if not (run_path / "summary.json").is_file():
-            print(f"write_results: error: {run} has no summary.json", file=sys.stderr)
+    runs = []
+    for run in args.run:
+        try:
+            runs.append(load_run(Path(run)))
+        except FileNotFoundError as exc:
+            print(f"write_results: error: {exc}", file=sys.stderr)
             return 2
-        parts.append(section(run_path, command, out))
+    commands = []
+    for i, run in enumerate(runs):
+        raw = args.command[i] if args.command is not None else run["config"].get("command")
+        commands.append(portable_command(raw, run["name"]) if raw else "not recorded")
+    figures = [publish(run, out) for run in runs]
     tmp = out / "RESULTS.md.tmp"
-    tmp.write_text("\n".join(parts))
+    tmp.write_text(render(runs, commands, figures, args.preamble.strip()))
     tmp.replace(out / "RESULTS.md")
     print(out / "RESULTS.md")
     return 0

@@ -1,0 +1,140 @@
+"""experiments/write_results.py on a tiny hand-made run folder (no simulation)."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+import sys
+from pathlib import Path
+
+import pytest
+
+SCRIPT = Path(__file__).resolve().parents[1] / "experiments" / "write_results.py"
+
+
+def _script():
+    spec = importlib.util.spec_from_file_location("write_results", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault("write_results", module)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _ci(mean: float) -> dict:
+    return {"mean": mean, "ci_low": mean - 0.5, "ci_high": mean + 0.5, "n": 2}
+
+
+def _learner(loss: float, discarded: int) -> dict:
+    return {"trials": 2, "completed_trials": 2, "cumulative_loss": _ci(loss),
+            "discarded_tries": discarded}
+
+
+def _claim(a: str, b: str, diff: float, perm: float, mw: float | None) -> dict:
+    return {"claim": f"{a} has a lower cumulative loss than {b}", "mean_difference": diff,
+            "permutation_p": perm, "mann_whitney_p": mw, "holds": False}
+
+
+def _rows() -> list[dict]:
+    """Two learners, two seeds, three tries each on banana (best set TA-0, TA-90)."""
+    rows = []
+    for learner, actions in (("greedy", (0, 4, 4)), ("linucb", (0, 4, 5))):
+        for seed in (0, 1):
+            rows += [{"learner": learner, "seed": seed, "step": step, "food": "banana",
+                      "action": a} for step, a in enumerate(actions)]
+    return rows
+
+
+@pytest.fixture
+def run_folder(tmp_path: Path) -> Path:
+    """A finished exp2 run: identical losses for linucb and greedy (no Mann-Whitney p-value:
+    null, as summary.json writes it, and NaN, as a hand-edited or older one may)."""
+    run = tmp_path / "runs" / "exp2_banana"
+    run.mkdir(parents=True)
+    summary = {
+        "experiment": "exp2", "food": "banana",
+        "best_set_definition": "the strategies within the top one's Wilson interval",
+        "best_sets": {"banana": ["TA-0", "TA-90"], "grape": ["VS-0"]},
+        "counted_attempts_per_trial": 3,
+        "learners": {"greedy": _learner(2.0, 0), "linucb": _learner(2.0, 1)},
+        "paper_claims": [
+            _claim("linucb", "greedy", 0.0, 1.0, None),
+            _claim("linucb", "epsilon_greedy", float("nan"), float("nan"), float("nan")),
+            {"claim": "greedy keeps choosing grape's best set in its seen-food block",
+             "value": _ci(1.0), "holds": True},
+        ],
+        "incomplete_trials": [],
+        "timing": {"workers": 2, "wall_time_s": 12.0, "trial_wall_time_s": [2.0, 3.0, 4.0, 9.0],
+                   "resumed_trials": 0},
+    }
+    config = {"command": "biteband exp2 --food banana --seeds 2 --out /scratch/me/runs/exp2_banana",
+              "config": {"seeds": 2}, "package_version": "0.1.0",
+              "inputs": {"checkpoint": {"path": "/scratch/me/models/spanet_no_banana.pt",
+                                        "dim": 8, "excluded_foods": ["banana"]}}}
+    (run / "summary.json").write_text(json.dumps(summary))  # NaN written as JSON's NaN token
+    (run / "config.json").write_text(json.dumps(config))
+    (run / "fig7_cumulative_loss.png").write_bytes(b"\x89PNG not really")
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    rows = _rows()
+    pq.write_table(pa.table({k: [r[k] for r in rows] for k in rows[0]}), run / "attempts.parquet")
+    return run
+
+
+def _write(run: Path, out: Path, *extra: str) -> str:
+    out.mkdir(parents=True, exist_ok=True)
+    assert _script().main(["--run", str(run), "--out", str(out), *extra]) == 0
+    return (out / "RESULTS.md").read_text()
+
+
+def test_an_undefined_p_value_is_written_as_undefined_not_a_crash(run_folder, tmp_path):
+    text = _write(run_folder, tmp_path / "out")
+    assert "permutation p = 1.000, Mann-Whitney p = undefined" in text
+    assert "mean difference undefined, permutation p = undefined, Mann-Whitney p = undefined" in text
+
+
+def test_the_p_value_formatter_accepts_none_nan_and_numbers():
+    p = _script()._p
+    assert (p(None), p(math.nan), p(0.0024)) == ("undefined", "undefined", "0.002")
+
+
+def test_the_preamble_figures_are_counted_from_the_run(run_folder, tmp_path):
+    text = _write(run_folder, tmp_path / "out")
+    assert "2 learners x 2 seeds, 4 of 4 trials complete, 3 counted attempts per trial" in text
+    assert "featurizer `spanet_no_banana.pt` (d = 8, excluded: banana)" in text
+    assert "12 s wall with 2 workers; 3.5 s per trial on one core, median (2.0-9.0 s)" in text
+    # greedy: TA-0 twice per seed (4 of 6); linucb: TA-0 and TA-90 (4 of 6)
+    assert "tries on banana choosing its best set (TA-0, TA-90): greedy 4 of 6 (66.7%); " \
+           "linucb 4 of 6 (66.7%)" in text
+    # linucb differs from greedy only at step 2 of each seed
+    assert "linucb chose what greedy chose (same seed and try): banana 4 of 6 (66.7%)" in text
+
+
+def test_results_name_no_machine_path(run_folder, tmp_path):
+    text = _write(run_folder, tmp_path / "out")
+    assert "Command: `biteband exp2 --food banana --seeds 2 --out runs/exp2_banana`" in text
+    assert "/scratch" not in text and str(tmp_path) not in text
+
+
+def test_a_given_command_is_made_portable_too():
+    portable = _script().portable_command
+    assert portable("MUJOCO_GL=egl biteband exp1 --out=/x/y/exp1_n30 --checkpoint /m/a.pt",
+                    "exp1_n30") == "MUJOCO_GL=egl biteband exp1 --out=runs/exp1_n30 --checkpoint a.pt"
+
+
+def test_the_published_folder_writes_the_same_results_again(run_folder, tmp_path):
+    out = tmp_path / "out"
+    first = _write(run_folder, out)
+    published = out / "results" / run_folder.name
+    assert sorted(p.name for p in published.iterdir()) == [
+        "choices.json", "config.json", "fig7_cumulative_loss.png", "summary.json"]
+    assert _write(published, out) == first
+    assert "![fig7_cumulative_loss](results/exp2_banana/fig7_cumulative_loss.png)" in first
+
+
+def test_a_run_folder_without_a_summary_is_refused_in_one_line(tmp_path, capsys):
+    (tmp_path / "empty").mkdir()
+    assert _script().main(["--run", str(tmp_path / "empty"), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "has no summary.json" in err and len(err.strip().splitlines()) == 1
