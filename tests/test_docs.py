@@ -10,8 +10,10 @@ ROOT = Path(__file__).resolve().parents[1]
 README_MAX_LINES = 250
 MACHINE_PATH = re.compile(r"(/work/|/tmp/|/root/|/home/)")
 # A hex word of 7-40 characters with a digit and a letter in it; a checksum labelled as one
-# (a model card's "sha256 `...`") is not a commit.
-HEX_WORD = re.compile(r"(?<!sha256 `)\b(?=[0-9a-f]*[a-f])(?=[0-9a-f]*[0-9])[0-9a-f]{7,40}\b")
+# (a model card's "sha256 `...`", a run folder's "source ..." hash in an error message) is not
+# a commit.
+HEX_WORD = re.compile(r"(?<!sha256 `)(?<!source )"
+                      r"\b(?=[0-9a-f]*[a-f])(?=[0-9a-f]*[0-9])[0-9a-f]{7,40}\b")
 
 
 def _markdown_files() -> list[Path]:
