@@ -64,7 +64,7 @@ PIERCE_LOOKAHEAD_M = 0.002
 # The contacts here are rigid, so an impact spike of a few milliseconds would otherwise pierce
 # what a sustained push of the same size does not.
 # The force-threshold controller watches the F/T signal through a filter of the same time
-# constant (``runner.simulator.FT_FILTER_TIME_S``), so both compare like with like: which comes
+# constant (``control.force_guard.FT_FILTER_TIME_S``), so both compare like with like: which comes
 # first, the skin giving way under its share of the push or the arm stopping at the threshold,
 # is decided by how the push is shared among the tines.
 SKIN_RESPONSE_TIME_S = 0.030

@@ -20,41 +20,27 @@ import mujoco
 import numpy as np
 
 from biteband_sim.actions import Action
-from biteband_sim.control.cartesian import CartesianSetpoint, MotionLimits
+from biteband_sim.control.cartesian import MotionLimits
+from biteband_sim.control.force_guard import FT_FILTER_TIME_S, ForceGuard
 from biteband_sim.control.ik import ArmIK, IKConfig
-from biteband_sim.errors import ConfigError, PlanningError
+from biteband_sim.errors import ConfigError
 from biteband_sim.foods import get_food
 from biteband_sim.foods.base import FoodItem, FoodType
 from biteband_sim.perception.config import PerceptionConfig
 from biteband_sim.perception.context import PerceivedContext
 from biteband_sim.perception.domain import Domain, apply_domain, sample_domain
 from biteband_sim.physics.skewer import SkewerModel
-from biteband_sim.primitives import PrimitiveConfig, SkewerPrimitive, plan_skewer
+from biteband_sim.primitives import MachineState, PrimitiveConfig, SkewerPrimitive, plan_skewer
 from biteband_sim.primitives.outcome import planning_failed_reason
-from biteband_sim.primitives.types import Outcome, Phase, SkewerPlan
+from biteband_sim.primitives.types import AttemptResult, Outcome
+from biteband_sim.runner.control_loop import ControlLoop
 from biteband_sim.runner.observe import SceneObserver
+from biteband_sim.runner.reach import check_reachable
 from biteband_sim.scene.background import check_background, place_item, sample_layout
 from biteband_sim.scene.compose import Scene, build_scene
 from biteband_sim.scene.ft_sensor import ForceTorqueSensor
 from biteband_sim.seed import check_seed
 
-# Positions the state machine targets are checked for reachability with this tolerance.
-REACH_TOLERANCE_M = 1e-3
-REACH_IK_DT_S = 0.05  # integration step of the offline reachability solves
-REACH_IK_ITERATIONS = 300
-# A set-point counts as reached when the tool is this close to it (servo compliance).
-TRACKING_TOLERANCE_M = 0.004
-# Time constant of the F/T signal's first-order low-pass filter that the force threshold
-# watches [s]: a 5 Hz cutoff, within the range of the Nano25's Net F/T filter settings (ATI Net
-# F/T manual: 2.9 Hz to 838 Hz), and the same time constant as the skin's response
-# (``physics.skewer.SKIN_RESPONSE_TIME_S``): an impact spike of a few milliseconds neither
-# stops the arm nor pierces the skin, a sustained push does either.
-FT_FILTER_TIME_S = 0.030
-# Phases whose push is stopped at the strategy's force threshold at sensor rate.
-GUARDED_PHASES = frozenset({Phase.DESCEND, Phase.SKEWER})
-# Ticks in a row the IK may miss its tolerance before the attempt ends as a planning failure.
-IK_FAILURE_TICKS = 5
-IK_FAILURE_ERROR_M = 0.002
 # View pose move before a context is rendered: joint-space ramp at this joint speed (the JACO's
 # joints turn up to ~0.8 rad/s; a gentle 0.6), then the servos settle for VIEW_SETTLE_S.
 VIEW_JOINT_SPEED_RAD_S = 0.6
@@ -188,6 +174,7 @@ class Simulator:
         self._ik_tool = ik_tool
         self.attempts_made = 0
         self._replace_pending = False
+        self._force_guard = ForceGuard(FT_FILTER_TIME_S)  # the F/T filter and force threshold
         self._new_item(initial=True)
 
     # -- world management ----------------------------------------------------------------------
@@ -240,40 +227,34 @@ class Simulator:
 
         With ``guard_force_n`` the F/T sensor is watched at every step, as ADA's force-threshold
         controller does at sensor rate, through the sensor's low-pass filter
-        (``FT_FILTER_TIME_S``): the moment the filtered, tared force reaches the threshold the
-        servo targets are frozen at the joints' current angles (the arm stops pushing). Returns
+        (``control.force_guard.ForceGuard``): the moment the filtered, tared force reaches the
+        threshold the servo targets are frozen at the joints' current angles (the arm stops
+        pushing). The filter's state carries over between guarded calls and is forgotten by an
+        unguarded one. Returns
         the filtered sample of largest force magnitude seen (None without a guard) and whether
         the guard tripped.
         """
         m, d = self.model, self.data
+        guard = self._force_guard
         if guard_force_n is None:
-            self._ft_filtered = None
+            guard.reset()
         if guard_force_n is None and self.skewer.is_idle(d):
             self.skewer.apply(d)  # clears any force left from the last active step
             mujoco.mj_step(m, d, n_steps)
             self._physics_steps += n_steps
             return None, False
         apply = self.skewer.apply
-        peak, peak_n2, tripped = None, -1.0, False
-        gain = min(1.0, float(m.opt.timestep) / FT_FILTER_TIME_S)
+        if guard_force_n is not None:
+            guard.watch(guard_force_n, m.opt.timestep)
         for _ in range(n_steps):
             apply(d)
             mujoco.mj_step(m, d)
-            if guard_force_n is not None:
-                raw = self.ft.read(d)
-                if self._ft_filtered is None:
-                    self._ft_filtered = raw.copy()
-                else:
-                    self._ft_filtered += gain * (raw - self._ft_filtered)
-                wrench = self._ft_filtered.copy()
-                f2 = float(wrench[0] ** 2 + wrench[1] ** 2 + wrench[2] ** 2)
-                if f2 > peak_n2:
-                    peak, peak_n2 = wrench, f2
-                if not tripped and f2 >= guard_force_n**2:
-                    d.ctrl[self._act] = d.qpos[self._qadr]
-                    tripped = True
+            if guard_force_n is not None and guard.update(self.ft.read(d)):
+                d.ctrl[self._act] = d.qpos[self._qadr]  # tripped: the arm stops pushing
         self._physics_steps += n_steps
-        return peak, tripped
+        if guard_force_n is None:
+            return None, False
+        return guard.peak, guard.tripped
 
     def warnings(self) -> dict[str, int]:
         """MuJoCo warning counters that fired (name -> count); empty when clean."""
@@ -346,6 +327,10 @@ class Simulator:
                 context: PerceivedContext | None = None) -> AttemptRecord:
         """Run one skewering attempt with ``action`` and classify it from the physics.
 
+        The stages, as in the paper: perceive the item, plan the skewer motion, check that the
+        arm reaches it, run the primitive (the control loop, ``runner.control_loop``), classify
+        (the state machine's result) and build the record.
+
         Args:
             action: the strategy.
             recorder: optional recording sink.
@@ -359,129 +344,78 @@ class Simulator:
         Raises:
             ConfigError: ``context`` given while the item it showed has since been replaced.
         """
+        self._replace_item_if_due(context)
+        wall0 = time.perf_counter()
+        context = self._perceive_stage(context, recorder)
+        if context is not None and not context.detected:
+            return self._discard_undetected(action, context, recorder, wall0)
+        steps0 = self._physics_steps
+        t0 = float(self.data.time)
+        self.skewer.reset_contacts()
+        centre, top_z, yaw = self._aim(context)
+        plan = plan_skewer(action, centre, top_z, yaw, self.config.primitive)
+        planning_error = check_reachable(self.ik, self.scene.home_qpos_rad, plan)
+        primitive = SkewerPrimitive(plan, self.config.primitive)
+        command = ControlLoop(self, plan, primitive, planning_error, recorder, t0).run()
+        res = command.result
+        assert res is not None
+        record = self._attempt_record(action, res, primitive.state, t0, steps0, wall0)
+        return self._close_attempt(record, recorder, res.outcome is Outcome.SUCCESS)
+
+    def _replace_item_if_due(self, context: PerceivedContext | None) -> None:
+        """A fresh item after a success or a lost item; refuses a context of the old one."""
         if self._replace_pending:
             if context is not None:
                 raise ConfigError("context is stale: the item was replaced after the last "
                                   "attempt; call observe_context() again")
             self._new_item()
-        wall0 = time.perf_counter()
-        cfg = self.config
-        if context is None and cfg.perception.mode == "camera":
+
+    def _perceive_stage(self, context: PerceivedContext | None,
+                        recorder: Recorder | None) -> PerceivedContext | None:
+        """Perceive: the camera's context (camera mode, none given; None in ground-truth mode);
+        a context this simulator rendered goes to the recorder."""
+        if context is None and self.config.perception.mode == "camera":
             context = self.observe_context()
-        m, d = self.model, self.data
-        if context is not None and recorder is not None and self.last_perception is not None \
-                and self.last_perception.context is context and hasattr(recorder, "log_context"):
-            seen = self.last_perception
-            recorder.log_context(float(d.time), seen.frame.rgb, context.box_px, context.crop_rgb,
-                                 context.crop_depth_m)
-        if context is not None and not context.detected:
-            return self._discard_undetected(action, context, recorder, wall0)
-        steps0 = self._physics_steps
-        t0 = float(d.time)
-        self.skewer.reset_contacts()
+        seen = self.last_perception
+        if context is not None and recorder is not None and seen is not None \
+                and seen.context is context and hasattr(recorder, "log_context"):
+            recorder.log_context(float(self.data.time), seen.frame.rgb, context.box_px,
+                                 context.crop_rgb, context.crop_depth_m)
+        return context
+
+    def _aim(self, context: PerceivedContext | None) -> tuple[np.ndarray, float, float]:
+        """Where to skewer: centre (3,) [m], top height [m], major-axis yaw [rad]."""
         if context is not None:
-            centre, top_z, yaw = context.centre_m, context.top_z_m, context.yaw_rad
-        else:
-            centre, top_z, yaw = self.perceive()
-        plan = plan_skewer(action, centre, top_z, yaw, cfg.primitive)
-        planning_error = self._check_reachable(plan)
-        primitive = SkewerPrimitive(plan, cfg.primitive)
-        # Tare with the arm still and the fork touching nothing (weight compensated per pose).
-        self.ft.tare(d, samples=10)
-        tool_pos, tool_R = self.ik.tool_pose(self._q_cmd)
-        setpoint = CartesianSetpoint(tool_pos, tool_R, cfg.motion)
-        dt_ctrl = 1.0 / cfg.control_hz
-        n_sub = max(1, int(round(dt_ctrl / m.opt.timestep)))
-        ik_misses = 0
-        ik_pose: tuple[bytes, bytes] | None = None
-        reached = False
-        image_every = max(1, int(round(cfg.control_hz / cfg.image_hz)))
-        wants_images = recorder is not None and getattr(recorder, "wants_images", True)
-        renderer = _WristRenderer(m, self.scene.names.camera) if wants_images else None
-        tick = 0
-        command = None
-        tool_site = m.site(self.scene.names.tool_site).id
-        peak_wrench: np.ndarray | None = None
-        while True:
-            # While a force threshold is watched the machine sees the tick's peak sample.
-            wrench = peak_wrench if peak_wrench is not None else self.ft.read(d)
-            obs = self.observer.observe(d, wrench, reached, planning_error)
-            command = primitive.step(obs)
-            if recorder is not None:
-                recorder.log_step(d, wrench, command.phase.value)
-                if renderer is not None and tick % image_every == 0:
-                    rgb, depth = renderer.render(d)
-                    recorder.log_images(float(d.time), rgb, depth)
-            if command.done:
-                break
-            if d.time - t0 > cfg.max_sim_s:
-                planning_error = planning_error or f"attempt exceeded {cfg.max_sim_s} s"
-            at_setpoint = setpoint.advance(command.target_pos_m, command.R_world_tool,
-                                           command.speed_m_s, dt_ctrl)
-            pose = (setpoint.pos_m.tobytes(), setpoint.R_world_tool.tobytes())
-            if pose != ik_pose:  # a still set-point keeps its converged joint targets
-                try:
-                    result = self.ik.solve(self._q_cmd, setpoint.pos_m, setpoint.R_world_tool,
-                                           dt_ctrl)
-                except PlanningError as exc:
-                    # No QP solution this tick (e.g. the start posture is outside the joint
-                    # limits after a violent contact): the arm holds its targets; a few in a
-                    # row end the attempt as a planning failure.
-                    ik_misses += 1
-                    if ik_misses >= IK_FAILURE_TICKS and planning_error is None:
-                        planning_error = f"ik_failed: {exc}"
-                    ik_pose = None
-                    result = None
-                bad = result is not None and (result.position_error_m > IK_FAILURE_ERROR_M
-                                              or not np.isfinite(result.q_rad).all())
-                if result is None:
-                    pass
-                elif bad:
-                    ik_misses += 1
-                    if ik_misses >= IK_FAILURE_TICKS and planning_error is None:
-                        planning_error = (
-                            f"ik_not_converged: {result.position_error_m * 1e3:.1f} mm "
-                            f"from the set-point after {ik_misses} ticks")
-                else:
-                    ik_misses = 0
-                if result is not None:
-                    ik_pose = pose if result.converged else None
-                    self._q_cmd = result.q_rad
-                    d.ctrl[self._act] = self._q_cmd
-            guard = plan.skewer_force_n if command.phase in GUARDED_PHASES else None
-            peak_wrench, tripped = self._advance_physics(n_sub, guard)
-            if tripped:
-                # Stopped on force: motion resumes from where the tool actually is.
-                self._q_cmd = self.arm_qpos().copy()
-                setpoint = CartesianSetpoint(d.site_xpos[tool_site].copy(),
-                                             setpoint.R_world_tool, cfg.motion)
-                ik_pose = None
-            tool_err = np.linalg.norm(d.site_xpos[tool_site] - setpoint.pos_m)
-            reached = at_setpoint and tool_err < TRACKING_TOLERANCE_M
-            tick += 1
-        res = command.result
-        assert res is not None
-        state = primitive.state
-        record = AttemptRecord(
+            return context.centre_m, context.top_z_m, context.yaw_rad
+        return self.perceive()
+
+    def _attempt_record(self, action: Action, res: AttemptResult, state: PrimitiveState | None,
+                        t0: float, steps0: int, wall0: float) -> AttemptRecord:
+        """The record of a finished primitive run (``item_replaced`` set later)."""
+        return AttemptRecord(
             food=self.item.food, action=action.name, action_id=action.action_id, seed=self.seed,
             attempt_index=self.attempts_made, outcome=res.outcome.value, reason=res.reason,
             tines_touched=res.tines_touched, tines_pierced=res.tines_pierced,
             peak_force_n=round(float(res.peak_force_n), 6),
             food_mass_kg=round(self.item.mass_kg, 6),
             hold_force_n=round(float(state.hold_force_mean_n) if state else 0.0, 6),
-            sim_time_s=round(float(d.time) - t0, 6),
+            sim_time_s=round(float(self.data.time) - t0, 6),
             wall_time_s=round(time.perf_counter() - wall0, 4),
             physics_steps=self._physics_steps - steps0,
             item_replaced=False,
             item_split=self.skewer.split,
             background=self.background,
         )
+
+    def _close_attempt(self, record: AttemptRecord, recorder: Recorder | None,
+                       succeeded: bool) -> AttemptRecord:
+        """Log the outcome, count the attempt; a success or a lost item is replaced when the
+        next attempt starts, so the world can still be inspected as this attempt left it (the
+        item on the fork, or wherever it fell)."""
         if recorder is not None:
-            recorder.log_outcome(float(d.time), record.to_json_dict())
+            recorder.log_outcome(float(self.data.time), record.to_json_dict())
         self.attempts_made += 1
-        if res.outcome is Outcome.SUCCESS or self.observer.item_left_plate(d):
-            # The fresh item is built when the next attempt starts, so the world can still be
-            # inspected as this attempt left it (the item on the fork, or wherever it fell).
+        if succeeded or self.observer.item_left_plate(self.data):
             self._replace_pending = True
             record = AttemptRecord(**{**asdict(record), "item_replaced": True})
         return record
@@ -499,46 +433,4 @@ class Simulator:
             hold_force_n=0.0, sim_time_s=0.0, wall_time_s=round(time.perf_counter() - wall0, 4),
             physics_steps=0, item_replaced=False, item_split=self.skewer.split,
             background=self.background)
-        if recorder is not None:
-            recorder.log_outcome(float(self.data.time), record.to_json_dict())
-        self.attempts_made += 1
-        if self.observer.item_left_plate(self.data):
-            self._replace_pending = True
-            record = AttemptRecord(**{**asdict(record), "item_replaced": True})
-        return record
-
-    def _check_reachable(self, plan: SkewerPlan) -> str | None:
-        """IK every key pose of the plan in the order the motion visits them; a miss is a
-        planning error up front. Each solve starts from the previous pose's solution (the
-        first from home), as the arm will."""
-        deep = plan.approach_start_pos_m + plan.max_travel_m * plan.approach_dir
-        q = self.scene.home_qpos_rad
-        for name, pos in (("above", plan.above_pos_m), ("approach", plan.approach_start_pos_m),
-                          ("deepest", deep), ("lift", plan.lift_pos_m)):
-            try:
-                res = self.ik.solve(q, pos, plan.R_world_tool, REACH_IK_DT_S,
-                                    max_iterations=REACH_IK_ITERATIONS)
-            except PlanningError as exc:
-                return f"unreachable: {name} pose ({exc})"
-            if res.position_error_m > REACH_TOLERANCE_M:
-                return (f"unreachable: {name} pose {np.round(pos, 3).tolist()} "
-                        f"({res.position_error_m * 1e3:.1f} mm off)")
-            q = res.q_rad
-        return None
-
-
-class _WristRenderer:
-    """Renders the wrist camera's RGB and metric depth (only used when recording)."""
-
-    def __init__(self, model: mujoco.MjModel, camera: str) -> None:
-        from biteband_sim.scene.camera import D415_HEIGHT_PX, D415_WIDTH_PX
-
-        self._rgb = mujoco.Renderer(model, D415_HEIGHT_PX, D415_WIDTH_PX)
-        self._depth = mujoco.Renderer(model, D415_HEIGHT_PX, D415_WIDTH_PX)
-        self._depth.enable_depth_rendering()
-        self._camera = camera
-
-    def render(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
-        self._rgb.update_scene(data, camera=self._camera)
-        self._depth.update_scene(data, camera=self._camera)
-        return self._rgb.render().copy(), self._depth.render().astype(np.float32)
+        return self._close_attempt(record, recorder, False)
