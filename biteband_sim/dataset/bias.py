@@ -76,8 +76,6 @@ def measure_bias(ds: AttemptDataset, replicates: int = DEFAULT_REPLICATES,
             non-discarded attempts.
         ConfigError: ``replicates`` < 2.
     """
-    from biteband_sim.bandit.dataset import LoggedDataset
-
     if replicates < 2:
         raise ConfigError(f"replicates must be >= 2, got {replicates}")
     check_seed(seed)
@@ -93,7 +91,28 @@ def measure_bias(ds: AttemptDataset, replicates: int = DEFAULT_REPLICATES,
     rows = ds.table.iloc[keep]
     keys = {level: list(zip(*(rows[c].tolist() for c in cols)))
             for level, cols in GROUP_LEVELS.items()}
+    sums, squares, used = _replay(logged, truth, replicates, seed)
+    if used < 2:
+        raise DatasetError(f"{ds.root}: too few contexts to replay the logging draw")
+    out: dict[str, Any] = {"path": str(ds.root), "contexts": n,
+                           "contexts_dropped": int(len(ds) - n), "replicates": used,
+                           "seed": seed, "true_mean_loss": float(truth.mean()),
+                           "estimators": {}}
+    actual = _estimate(logged)
+    for e in ESTIMATORS:
+        out["estimators"][e] = _estimator_entry(sums[e], squares[e], used, actual[e] - truth,
+                                                keys)
+    return out
 
+
+def _replay(logged: Any, truth: np.ndarray, replicates: int, seed: int
+            ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray], int]:
+    """Replay the uniform logging draw ``replicates`` times: per estimator the sums of
+    ``est - truth`` and of its squares (n, K), and how many replicates were used (a draw that
+    misses an action has nothing to impute and is skipped)."""
+    from biteband_sim.bandit.dataset import LoggedDataset
+
+    n = truth.shape[0]
     rng = np.random.default_rng(np.random.SeedSequence(seed))
     sums = {e: np.zeros((n, N_ACTIONS)) for e in ESTIMATORS}
     squares = {e: np.zeros((n, N_ACTIONS)) for e in ESTIMATORS}
@@ -111,29 +130,25 @@ def measure_bias(ds: AttemptDataset, replicates: int = DEFAULT_REPLICATES,
             err = est[e] - truth
             sums[e] += err
             squares[e] += err**2
+    return sums, squares, used
 
-    if used < 2:
-        raise DatasetError(f"{ds.root}: too few contexts to replay the logging draw")
-    out: dict[str, Any] = {"path": str(ds.root), "contexts": n,
-                           "contexts_dropped": int(len(ds) - n), "replicates": used,
-                           "seed": seed, "true_mean_loss": float(truth.mean()),
-                           "estimators": {}}
-    actual = _estimate(logged)
-    for e in ESTIMATORS:
-        bias = sums[e] / used  # (n, K): E[est - truth | context], per action
-        var = np.maximum(squares[e] / used - bias**2, 0.0)
-        entry: dict[str, Any] = {
-            "context": _summary(bias),
-            **{level: _summary(_group_bias(bias, keys[level])) for level in GROUP_LEVELS},
-            "mc_se": float(np.sqrt(np.mean(var / used))),
-            "row_rmse": float(np.sqrt(np.mean(squares[e] / used))),
-        }
-        err = actual[e] - truth
-        entry["logged"] = {"context": _summary(err),
-                           "food_background": _summary(_group_bias(err, keys["food_background"])),
-                           "row_rmse": float(np.sqrt(np.mean(err**2)))}
-        out["estimators"][e] = entry
-    return out
+
+def _estimator_entry(sums: np.ndarray, squares: np.ndarray, used: int, logged_err: np.ndarray,
+                     keys: dict[str, list[tuple[str, ...]]]) -> dict[str, Any]:
+    """One estimator's report from its replay sums (n, K) and its error on the logged draw."""
+    bias = sums / used  # (n, K): E[est - truth | context], per action
+    var = np.maximum(squares / used - bias**2, 0.0)
+    entry: dict[str, Any] = {
+        "context": _summary(bias),
+        **{level: _summary(_group_bias(bias, keys[level])) for level in GROUP_LEVELS},
+        "mc_se": float(np.sqrt(np.mean(var / used))),
+        "row_rmse": float(np.sqrt(np.mean(squares / used))),
+    }
+    err = logged_err
+    entry["logged"] = {"context": _summary(err),
+                       "food_background": _summary(_group_bias(err, keys["food_background"])),
+                       "row_rmse": float(np.sqrt(np.mean(err**2)))}
+    return entry
 
 
 def format_bias(report: dict[str, Any]) -> str:

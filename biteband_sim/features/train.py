@@ -233,8 +233,6 @@ def train_featurizer(dataset: CropSource, config: TrainConfig, *, data_path: str
         DatasetError: an action never logged in the training split (nothing to impute), or
             crops that cannot be read.
     """
-    from tqdm.auto import tqdm
-
     t_start = time.perf_counter()
     table = dataset.table
     split, included, excluded_present = split_contexts(table, config)
@@ -253,64 +251,109 @@ def train_featurizer(dataset: CropSource, config: TrainConfig, *, data_path: str
     try:
         torch.manual_seed(config.seed)
         model = SpanetLike(config.model_config()).to(memory_format=torch.channels_last)
-        optimiser = torch.optim.AdamW(model.parameters(), lr=config.learning_rate,
-                                      weight_decay=config.weight_decay, fused=True)
-        n = int(split.train.size)
-        batches = [(s, min(s + config.batch_size, n)) for s in range(0, n, config.batch_size)]
-        if len(batches) > 1 and batches[-1][1] - batches[-1][0] < 2:
-            batches.pop()  # a batch of one cannot be batch-normalised
-        schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optimiser, T_max=config.epochs * len(batches))
-        order_gen = torch.Generator().manual_seed(config.seed)
-        val_t32 = torch.from_numpy(val_t.astype(np.float32))
-        initial_val_loss = float(masked_mse(torch.from_numpy(_predict(model, val_rgb, val_depth)), val_t32))
-        history: list[dict[str, float]] = []
-        bar = tqdm(total=config.epochs * len(batches), desc="train-featurizer", unit="batch",
-                   disable=not progress, leave=False)
-        for epoch in range(config.epochs):
-            t_epoch, cpu_epoch = time.perf_counter(), time.process_time()
-            model.train()
-            perm = torch.randperm(n, generator=order_gen).numpy()
-            loss_sum, seen = 0.0, 0
-            for s, e in batches:
-                idx = np.sort(perm[s:e])  # sorted: contiguous-ish reads, same set per batch
-                x = to_tensor(rgb[idx], depth_mm_to_m(depth_mm[idx])).contiguous(memory_format=torch.channels_last)
-                loss = masked_mse(model(x), train_t[idx])
-                optimiser.zero_grad(set_to_none=True)
-                loss.backward()
-                optimiser.step()
-                schedule.step()
-                loss_sum += float(loss.detach()) * (e - s)
-                seen += e - s
-                bar.update(1)
-                bar.set_postfix(epoch=epoch + 1, loss=f"{loss_sum / seen:.4f}")
-            train_wall = time.perf_counter() - t_epoch
-            train_cpu = time.process_time() - cpu_epoch
-            val_pred = _predict(model, val_rgb, val_depth)
-            val_loss = float(masked_mse(torch.from_numpy(val_pred), val_t32))
-            history.append({"epoch": epoch + 1, "train_loss": loss_sum / seen, "val_loss": val_loss,
-                            "train_wall_s": train_wall, "train_cpu_s": train_cpu})
-        bar.close()
+        history, initial_val_loss, val_pred = _fit(
+            model, config, int(split.train.size), (rgb, depth_mm, train_t),
+            (val_rgb, val_depth, val_t), progress)
         model.eval()
         val_report = greedy_report(foods[split.val], val_pred, val_t, _full_loss(table, split.val))
         excluded_report: dict[str, dict[str, Any]] = {}
         if split.excluded.size:
-            ex_log = placeholder_log(table.iloc[split.excluded], excluded_present)
-            # A strategy whose every try on the excluded foods was discarded has no outcome
-            # there: it is imputed with its mean over the training foods.
-            ex_t = dr_success_targets(ex_log, fallback_from=train_log)
-            ex_rgb, ex_depth = dataset.crops(split.excluded)
-            ex_pred = _predict(model, ex_rgb, ex_depth)
-            excluded_report = greedy_report(foods[split.excluded], ex_pred, ex_t,
-                                            _full_loss(table, split.excluded))
+            excluded_report = _excluded_report(model, dataset, split, excluded_present, train_log,
+                                               foods)
     finally:
         torch.set_num_threads(previous_threads)
     model = model.to(memory_format=torch.contiguous_format)
 
     wall = time.perf_counter() - t_start
+    report = _train_report(
+        table, split, config, data_path, included, excluded_present, model, history,
+        initial_val_loss, val_report, excluded_report,
+        {"wall_time_s": wall, "load_s": t_loaded - t_start})
+    meta = CheckpointMeta(
+        model_config=config.model_config(), excluded_foods=config.exclude, included_foods=included,
+        train_config=config.to_dict(),
+        metrics={"train_loss": report["train_loss"], "val_loss": report["val_loss"],
+                 "n_train": report["data"]["n_train"], "data_path": data_path,
+                 "wall_time_s": wall},
+    )
+    return TrainResult(model=model, meta=meta, report=report)
+
+
+def _fit(model: SpanetLike, config: TrainConfig, n: int,
+         train: tuple[np.ndarray, np.ndarray, torch.Tensor],
+         val: tuple[np.ndarray, np.ndarray, np.ndarray],
+         progress: bool) -> tuple[list[dict[str, float]], float, np.ndarray]:
+    """AdamW with a cosine schedule for ``config.epochs`` epochs on the ``n`` training crops and
+    targets (rgb, depth [mm], targets); returns the per-epoch history, the validation loss
+    before training and the last epoch's validation predictions."""
+    from tqdm.auto import tqdm
+
+    rgb, depth_mm, train_t = train
+    val_rgb, val_depth, val_t = val
+    optimiser = torch.optim.AdamW(model.parameters(), lr=config.learning_rate,
+                                  weight_decay=config.weight_decay, fused=True)
+    batches = [(s, min(s + config.batch_size, n)) for s in range(0, n, config.batch_size)]
+    if len(batches) > 1 and batches[-1][1] - batches[-1][0] < 2:
+        batches.pop()  # a batch of one cannot be batch-normalised
+    schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optimiser, T_max=config.epochs * len(batches))
+    order_gen = torch.Generator().manual_seed(config.seed)
+    val_t32 = torch.from_numpy(val_t.astype(np.float32))
+    initial_val_loss = float(masked_mse(torch.from_numpy(_predict(model, val_rgb, val_depth)), val_t32))
+    history: list[dict[str, float]] = []
+    bar = tqdm(total=config.epochs * len(batches), desc="train-featurizer", unit="batch",
+               disable=not progress, leave=False)
+    for epoch in range(config.epochs):
+        t_epoch, cpu_epoch = time.perf_counter(), time.process_time()
+        model.train()
+        perm = torch.randperm(n, generator=order_gen).numpy()
+        loss_sum, seen = 0.0, 0
+        for s, e in batches:
+            idx = np.sort(perm[s:e])  # sorted: contiguous-ish reads, same set per batch
+            x = to_tensor(rgb[idx], depth_mm_to_m(depth_mm[idx])).contiguous(memory_format=torch.channels_last)
+            loss = masked_mse(model(x), train_t[idx])
+            optimiser.zero_grad(set_to_none=True)
+            loss.backward()
+            optimiser.step()
+            schedule.step()
+            loss_sum += float(loss.detach()) * (e - s)
+            seen += e - s
+            bar.update(1)
+            bar.set_postfix(epoch=epoch + 1, loss=f"{loss_sum / seen:.4f}")
+        train_wall = time.perf_counter() - t_epoch
+        train_cpu = time.process_time() - cpu_epoch
+        val_pred = _predict(model, val_rgb, val_depth)
+        val_loss = float(masked_mse(torch.from_numpy(val_pred), val_t32))
+        history.append({"epoch": epoch + 1, "train_loss": loss_sum / seen, "val_loss": val_loss,
+                        "train_wall_s": train_wall, "train_cpu_s": train_cpu})
+    bar.close()
+    return history, initial_val_loss, val_pred
+
+
+def _excluded_report(model: SpanetLike, dataset: CropSource, split: _Split,
+                     excluded_present: tuple[str, ...], train_log: Any,
+                     foods: np.ndarray) -> dict[str, dict[str, Any]]:
+    """``greedy_report`` on the excluded foods' attempts, which training never saw."""
+    table = dataset.table
+    ex_log = placeholder_log(table.iloc[split.excluded], excluded_present)
+    # A strategy whose every try on the excluded foods was discarded has no outcome
+    # there: it is imputed with its mean over the training foods.
+    ex_t = dr_success_targets(ex_log, fallback_from=train_log)
+    ex_rgb, ex_depth = dataset.crops(split.excluded)
+    ex_pred = _predict(model, ex_rgb, ex_depth)
+    return greedy_report(foods[split.excluded], ex_pred, ex_t, _full_loss(table, split.excluded))
+
+
+def _train_report(table: pd.DataFrame, split: _Split, config: TrainConfig, data_path: str,
+                  included: tuple[str, ...], excluded_present: tuple[str, ...],
+                  model: SpanetLike, history: list[dict[str, float]], initial_val_loss: float,
+                  val_report: dict[str, dict[str, Any]],
+                  excluded_report: dict[str, dict[str, Any]],
+                  times: dict[str, float]) -> dict[str, Any]:
+    """The training report (``TrainResult.report``); ``times``: wall_time_s and load_s."""
     train_wall = sum(h["train_wall_s"] for h in history)
     train_cpu = sum(h["train_cpu_s"] for h in history)
     per_1000 = 1000.0 / config.epochs / max(split.train.size, 1)
-    report: dict[str, Any] = {
+    return {
         "data": {"path": data_path, "n_rows": int(len(table)), "n_usable": int(usable_rows(table).sum()),
                  "n_train": int(split.train.size), "n_val": int(split.val.size),
                  "n_excluded_eval": int(split.excluded.size),
@@ -325,15 +368,10 @@ def train_featurizer(dataset: CropSource, config: TrainConfig, *, data_path: str
         "initial_val_loss": initial_val_loss,
         "train_loss": history[-1]["train_loss"],
         "val_loss": history[-1]["val_loss"],
-        "validation": {"per_food": val_report,
-                       "mean_greedy_success_dr": _mean_over_foods(val_report, "greedy_success_dr"),
-                       "mean_random_success_dr": _mean_over_foods(val_report, "random_success_dr"),
-                       "mean_greedy_success_true": _mean_over_foods(val_report, "greedy_success_true")},
-        "excluded": {"per_food": excluded_report,
-                     "mean_greedy_success_dr": _mean_over_foods(excluded_report, "greedy_success_dr"),
-                     "mean_random_success_dr": _mean_over_foods(excluded_report, "random_success_dr"),
-                     "mean_greedy_success_true": _mean_over_foods(excluded_report, "greedy_success_true")},
-        "timing": {"wall_time_s": wall, "load_s": t_loaded - t_start, "train_s": train_wall,
+        "validation": _food_means(val_report),
+        "excluded": _food_means(excluded_report),
+        "timing": {"wall_time_s": times["wall_time_s"], "load_s": times["load_s"],
+                   "train_s": train_wall,
                    "s_per_epoch": train_wall / config.epochs,
                    "s_per_epoch_per_1000": train_wall * per_1000,
                    # CPU seconds (all threads): on a shared machine, CPU / threads estimates the
@@ -344,11 +382,11 @@ def train_featurizer(dataset: CropSource, config: TrainConfig, *, data_path: str
                      "biteband_sim": biteband_sim.__version__, "python": platform.python_version()},
         "seed": config.seed,
     }
-    meta = CheckpointMeta(
-        model_config=config.model_config(), excluded_foods=config.exclude, included_foods=included,
-        train_config=config.to_dict(),
-        metrics={"train_loss": report["train_loss"], "val_loss": report["val_loss"],
-                 "n_train": report["data"]["n_train"], "data_path": data_path,
-                 "wall_time_s": wall},
-    )
-    return TrainResult(model=model, meta=meta, report=report)
+
+
+def _food_means(report: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """A per-food ``greedy_report`` with its means over the foods."""
+    return {"per_food": report,
+            "mean_greedy_success_dr": _mean_over_foods(report, "greedy_success_dr"),
+            "mean_random_success_dr": _mean_over_foods(report, "random_success_dr"),
+            "mean_greedy_success_true": _mean_over_foods(report, "greedy_success_true")}

@@ -104,6 +104,19 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
         cache.clear()
     for stale in ("attempts.parquet", "summary.json"):
         (out / stale).unlink(missing_ok=True)  # a forced rerun never leaves old results beside new config
+    _write_config(out, config, key, inputs, command, record_dir)
+    jobs = [TrialJob(config, learner, s,
+                     str(record_dir) if record_dir is not None and s == RECORDED_SEED_INDEX else None)
+            for learner in config.learners for s in range(config.seeds)]
+    results, wall_s, resumed = _run_trials(config, jobs, cache, workers, progress)
+    summary = _write_results(config, out, results, best, workers, wall_s, resumed)
+    cache.clear()
+    return summary
+
+
+def _write_config(out: Path, config: ExperimentConfig, key: str, inputs: dict[str, Any],
+                  command: str | None, record_dir: Path | None) -> None:
+    """The run folder's ``config.json``: what the run is, before any trial runs."""
     write_json(out / "config.json", {
         "format": FORMAT_NAME, "format_version": FORMAT_VERSION, "experiment_key": key,
         "package_version": biteband_sim.__version__, "command": command,
@@ -111,9 +124,12 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
         "max_tries": config.max_tries, "seeding": SEEDING,
         "recorded": None if record_dir is None else {"dir": str(record_dir), "seed_index": RECORDED_SEED_INDEX},
     })
-    jobs = [TrialJob(config, learner, s,
-                     str(record_dir) if record_dir is not None and s == RECORDED_SEED_INDEX else None)
-            for learner in config.learners for s in range(config.seeds)]
+
+
+def _run_trials(config: ExperimentConfig, jobs: list[TrialJob], cache: TrialCache, workers: int,
+                progress: bool) -> tuple[list[TrialResult], float, int]:
+    """Every job's result, in job order (cached trials reused, each fresh one cached as it
+    ends); the wall time of the fresh ones [s] and how many were reused."""
     done = {i: r for i, r in enumerate(cache.load(j) for j in jobs) if r is not None}
     todo = [i for i in range(len(jobs)) if i not in done]
     wall0 = time.perf_counter()
@@ -123,7 +139,13 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
         chunksize=1)  # trials take tens of seconds: hand them out (and save them) one by one
     wall_s = time.perf_counter() - wall0
     done.update(zip(todo, fresh))
-    results = [done[i] for i in range(len(jobs))]
+    return [done[i] for i in range(len(jobs))], wall_s, len(jobs) - len(todo)
+
+
+def _write_results(config: ExperimentConfig, out: Path, results: list[TrialResult],
+                   best: BestSetTable,
+                   workers: int, wall_s: float, resumed: int) -> dict[str, Any]:
+    """Write ``attempts.parquet``, the figures and ``summary.json``; returns the summary."""
     rows = [row for res in results for row in res.rows]
     from biteband_sim.online.table import write_attempts
 
@@ -137,10 +159,9 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
     summary = summarize(config, rows, best, info)
     summary["timing"] = {"workers": workers, "wall_time_s": round(wall_s, 2),
                          "trial_wall_time_s": [r.wall_time_s for r in results],
-                         "resumed_trials": len(jobs) - len(todo)}
+                         "resumed_trials": resumed}
     summary["pretrain_rows"] = results[0].pretrain_rows if results else 0
     figures = write_figures(config, summary, out)
     summary["figures"] = [p.name for p in figures]
     write_json(out / "summary.json", summary)
-    cache.clear()
     return summary

@@ -109,44 +109,63 @@ def run_online(policy: Policy, featurize: Featurize, worlds: FoodWorlds, schedul
                                f"{len(schedule)} counted (too many discarded attempts)")
             break
         food = schedule[counted]
-        sim = worlds.sim(food)
-        item = worlds.item_index(food)
-        wall0 = time.perf_counter()
-        ctx = sim.observe_context()
-        phi = np.asarray(featurize(ctx), dtype=np.float64)
-        if phi.shape != (policy.dim,):
-            raise ConfigError(f"featurizer gave shape {phi.shape}, the learner needs ({policy.dim},)")
-        estimates, bounds = learner_estimates(policy, phi)
-        action, probs = policy.choose(phi)
-        rec_handle = recorder.open(step, food, sim) if recorder is not None else None
-        if rec_handle is not None:
-            recorder.log_learner(rec_handle, estimates, bounds, probs, action)
-        try:
-            record = sim.attempt(ACTIONS[action], recorder=rec_handle, context=ctx)
-        except BaseException:
-            if rec_handle is not None:
-                recorder.close(rec_handle, failed=True)
-            raise
-        if rec_handle is not None:
-            recorder.close(rec_handle, failed=False)
-        is_counted = record.outcome != "discarded"
-        loss = None
-        if is_counted:
-            loss = SUCCESS_LOSS if record.outcome == "success" else FAILURE_LOSS
-            policy.learn(phi, action, loss, float(probs[action]))
-        replaced = worlds.after_attempt(food, record)
-        log.rows.append(AttemptRow(
-            step=step, counted_step=counted if is_counted else -1, counted=is_counted,
-            food=food, item=item, action=action, action_name=ACTIONS[action].name,
-            probs=tuple(float(p) for p in probs), loss=loss, outcome=record.outcome,
-            reason=record.reason, tines_touched=int(record.tines_touched), replaced=replaced,
-            features_checksum=digest(phi),
-            cost_estimates=tuple(float(e) for e in estimates),
-            cost_lower_bounds=None if bounds is None else tuple(float(b) for b in bounds),
-            world_seed=int(sim.seed), wall_time_s=round(time.perf_counter() - wall0, 4)))
-        if is_counted:
+        row = _one_try(policy, featurize, worlds, food, step, counted, recorder, digest)
+        log.rows.append(row)
+        if row.counted:
             counted += 1
     return log
+
+
+def _one_try(policy: Policy, featurize: Featurize, worlds: FoodWorlds, food: str, step: int,
+             counted: int, recorder: RecorderHook | None,
+             digest: Callable[[np.ndarray], str]) -> AttemptRow:
+    """One try on ``food``'s world: perceive, featurize, choose, attempt, learn; its row."""
+    sim = worlds.sim(food)
+    item = worlds.item_index(food)
+    wall0 = time.perf_counter()
+    ctx = sim.observe_context()
+    phi = np.asarray(featurize(ctx), dtype=np.float64)
+    if phi.shape != (policy.dim,):
+        raise ConfigError(f"featurizer gave shape {phi.shape}, the learner needs ({policy.dim},)")
+    estimates, bounds = learner_estimates(policy, phi)
+    action, probs = policy.choose(phi)
+    record = _recorded_attempt(sim, action, ctx, recorder, step, food,
+                               (estimates, bounds, probs))
+    is_counted = record.outcome != "discarded"
+    loss = None
+    if is_counted:
+        loss = SUCCESS_LOSS if record.outcome == "success" else FAILURE_LOSS
+        policy.learn(phi, action, loss, float(probs[action]))
+    replaced = worlds.after_attempt(food, record)
+    return AttemptRow(
+        step=step, counted_step=counted if is_counted else -1, counted=is_counted,
+        food=food, item=item, action=action, action_name=ACTIONS[action].name,
+        probs=tuple(float(p) for p in probs), loss=loss, outcome=record.outcome,
+        reason=record.reason, tines_touched=int(record.tines_touched), replaced=replaced,
+        features_checksum=digest(phi),
+        cost_estimates=tuple(float(e) for e in estimates),
+        cost_lower_bounds=None if bounds is None else tuple(float(b) for b in bounds),
+        world_seed=int(sim.seed), wall_time_s=round(time.perf_counter() - wall0, 4))
+
+
+def _recorded_attempt(sim: Any, action: int, ctx: Any, recorder: RecorderHook | None,
+                      step: int, food: str,
+                      learner: tuple[np.ndarray, np.ndarray | None, np.ndarray]) -> Any:
+    """``sim.attempt`` of ``action`` on the perceived ``ctx``, recorded when a recorder is
+    given (``learner``: the estimates, bounds and probabilities the choice came from)."""
+    rec_handle = recorder.open(step, food, sim) if recorder is not None else None
+    if rec_handle is not None:
+        estimates, bounds, probs = learner
+        recorder.log_learner(rec_handle, estimates, bounds, probs, action)
+    try:
+        record = sim.attempt(ACTIONS[action], recorder=rec_handle, context=ctx)
+    except BaseException:
+        if rec_handle is not None:
+            recorder.close(rec_handle, failed=True)
+        raise
+    if rec_handle is not None:
+        recorder.close(rec_handle, failed=False)
+    return record
 
 
 def _checksum(phi: np.ndarray) -> str:

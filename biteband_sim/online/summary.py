@@ -89,45 +89,7 @@ def summarize(config: ExperimentConfig, rows: list[dict[str, Any]], best: BestSe
     per_learner: dict[str, Any] = {}
     finals: dict[str, np.ndarray] = {}
     for li, learner in enumerate(config.learners):
-        rng = stats_generator(config.seed, 10 + li)
-        curves = loss_curves(config, rows, learner)
-        complete = np.isfinite(curves[:, -1])
-        final = curves[complete, -1]
-        finals[learner] = final
-        entry: dict[str, Any] = {
-            "trials": config.seeds,
-            "completed_trials": int(complete.sum()),
-            "cumulative_loss": _ci(final, rng) if final.size else None,
-            "cumulative_loss_per_seed": [None if not np.isfinite(v) else float(v) for v in curves[:, -1]],
-            "curve": curve_stats(curves, rng),
-            "discarded_tries": int(sum(1 for r in rows if r["learner"] == learner and not r["counted"])),
-        }
-        conv_food: dict[str, Any] = {}
-        for food in config.foods:
-            bs = best.for_food(food)
-            per_seed = []
-            for s in range(config.seeds):
-                tr = [r for r in trials.get((learner, s), []) if r["food"] == food]
-                c = convergence(food, [r["action"] for r in tr], [r["loss"] for r in tr],
-                                [r["counted_step"] for r in tr], bs)
-                per_seed.append(c)
-            att = np.array([c.attempt for c in per_seed], float)
-            fails = np.array([c.failures_before for c in per_seed], float)
-            conv_food[food] = {
-                "attempt": _ci(att, rng), "failures_before": _ci(fails, rng),
-                "converged_fraction": float(np.mean([c.converged for c in per_seed])),
-                "counted_step_per_seed": [c.counted_step for c in per_seed],
-                "attempt_per_seed": [c.attempt for c in per_seed],
-                "failures_before_per_seed": [c.failures_before for c in per_seed],
-            }
-        entry["convergence"] = conv_food
-        # All foods at once: the counted attempt after which every choice is in its food's set.
-        overall = np.max([conv_food[f]["counted_step_per_seed"] for f in config.foods], axis=0)
-        entry["convergence_all_foods"] = {"counted_step": _ci(overall.astype(float), rng),
-                                          "counted_step_per_seed": [int(v) for v in overall]}
-        if config.experiment == "exp2":
-            entry["blocks"] = _blocks(config, trials, learner, best, rng)
-        per_learner[learner] = entry
+        per_learner[learner], finals[learner] = _learner_entry(config, rows, trials, li, best)
 
     tests = []
     rng_t = stats_generator(config.seed, 1)
@@ -153,6 +115,58 @@ def summarize(config: ExperimentConfig, rows: list[dict[str, Any]], best: BestSe
                            "foods": [r["food"] for r in trials[("linucb", 0)]],
                            "success_ucb_per_pitch": ucb_per_pitch(trials[("linucb", 0)])}
     return summary
+
+
+def _learner_entry(config: ExperimentConfig, rows: list[dict[str, Any]],
+                   trials: dict[tuple[str, int], list[dict[str, Any]]], li: int,
+                   best: BestSetTable) -> tuple[dict[str, Any], np.ndarray]:
+    """The summary of learner ``config.learners[li]`` and its final cumulative losses of the
+    completed trials; its bootstrap generator flows from the experiment seed and ``li``."""
+    learner = config.learners[li]
+    rng = stats_generator(config.seed, 10 + li)
+    curves = loss_curves(config, rows, learner)
+    complete = np.isfinite(curves[:, -1])
+    final = curves[complete, -1]
+    entry: dict[str, Any] = {
+        "trials": config.seeds,
+        "completed_trials": int(complete.sum()),
+        "cumulative_loss": _ci(final, rng) if final.size else None,
+        "cumulative_loss_per_seed": [None if not np.isfinite(v) else float(v) for v in curves[:, -1]],
+        "curve": curve_stats(curves, rng),
+        "discarded_tries": int(sum(1 for r in rows if r["learner"] == learner and not r["counted"])),
+    }
+    conv_food = {food: _food_convergence(config, trials, learner, food, best, rng)
+                 for food in config.foods}
+    entry["convergence"] = conv_food
+    # All foods at once: the counted attempt after which every choice is in its food's set.
+    overall = np.max([conv_food[f]["counted_step_per_seed"] for f in config.foods], axis=0)
+    entry["convergence_all_foods"] = {"counted_step": _ci(overall.astype(float), rng),
+                                      "counted_step_per_seed": [int(v) for v in overall]}
+    if config.experiment == "exp2":
+        entry["blocks"] = _blocks(config, trials, learner, best, rng)
+    return entry, final
+
+
+def _food_convergence(config: ExperimentConfig, trials: dict[tuple[str, int], list[dict[str, Any]]],
+                      learner: str, food: str, best: BestSetTable,
+                      rng: np.random.Generator) -> dict[str, Any]:
+    """When ``learner`` converged to ``food``'s best set, per seed and over the seeds."""
+    bs = best.for_food(food)
+    per_seed = []
+    for s in range(config.seeds):
+        tr = [r for r in trials.get((learner, s), []) if r["food"] == food]
+        c = convergence(food, [r["action"] for r in tr], [r["loss"] for r in tr],
+                        [r["counted_step"] for r in tr], bs)
+        per_seed.append(c)
+    att = np.array([c.attempt for c in per_seed], float)
+    fails = np.array([c.failures_before for c in per_seed], float)
+    return {
+        "attempt": _ci(att, rng), "failures_before": _ci(fails, rng),
+        "converged_fraction": float(np.mean([c.converged for c in per_seed])),
+        "counted_step_per_seed": [c.counted_step for c in per_seed],
+        "attempt_per_seed": [c.attempt for c in per_seed],
+        "failures_before_per_seed": [c.failures_before for c in per_seed],
+    }
 
 
 def _blocks(config: ExperimentConfig, trials: dict, learner: str, best: BestSetTable,

@@ -10,8 +10,8 @@ tines (below 1 where a load exceeds its cap). The model is documented in ``docs/
 applies the result.
 
 It is plain scalar arithmetic, in the order the interpreted version used, so that numba's
-results are the interpreter's to the bit; ``hold_load.py_func`` is the same code run by the
-interpreter (the tests compare the two). Matrix products stay with the caller, in numpy,
+results are the interpreter's to the bit; ``hold_load.py_func`` (with its helpers'
+``py_func``) is the same code run by the interpreter (the tests compare the two). Matrix products stay with the caller, in numpy,
 whose BLAS rounds differently from scalar code.
 """
 
@@ -42,6 +42,55 @@ def _first_max(a: float, b: float) -> float:
 
 
 @numba.njit(cache=True, nogil=True)
+def _channels_middle(
+    inserted: np.ndarray, inside_m: np.ndarray, depth_m: np.ndarray, tips_fork: np.ndarray,
+) -> tuple[int, float, float, float, float, float]:
+    """Over the inserted tines: their count, mean tip x (the row's centre), mean inserted
+    length, and the sums of x, y and z of the channels' middles (fork frame) [m]."""
+    n = 0
+    centre = 0.0
+    mean_inside = 0.0
+    mx = my = mz = 0.0
+    for t in range(inserted.shape[0]):
+        if inserted[t]:
+            n += 1
+            centre += tips_fork[t, 0]
+            mean_inside += inside_m[t]
+            mx += tips_fork[t, 0]
+            my += tips_fork[t, 1]
+            # The middle of the inserted part of the channel, 0.5 * inside behind the entry.
+            mz += tips_fork[t, 2] - (depth_m[t] - 0.5 * inside_m[t])
+    centre = centre / n
+    mean_inside = mean_inside / n
+    return n, centre, mean_inside, mx, my, mz
+
+
+@numba.njit(cache=True, nogil=True)
+def _flesh_caps(
+    inserted: np.ndarray, inside_m: np.ndarray, tip_in: np.ndarray, tips_fork: np.ndarray,
+    centre: float, grip_per_m: float, ring_n: float, tear_n_per_m: float, skin_tear_n: float,
+    scale: float,
+) -> tuple[float, float, float, float, float, int]:
+    """Summed over the inserted tines: the lateral (bearing) cap [N], the grip [N], the
+    bending, tilt and spin caps [N m], and the number of tips cutting flesh."""
+    lateral_cap = grip_total = bend = tilt_y = spin = 0.0
+    tips_cutting = 0
+    for t in range(inserted.shape[0]):
+        if inserted[t]:
+            length = inside_m[t]
+            bearing = (tear_n_per_m * length + skin_tear_n) * scale
+            grip = grip_per_m * length + ring_n
+            lever = abs(tips_fork[t, 0] - centre)  # along the row (x)
+            lateral_cap += bearing
+            grip_total += grip
+            bend += bearing * length / 4.0  # bearing load along a pin turning in flesh
+            tilt_y += grip * lever
+            spin += bearing * lever
+            tips_cutting += tip_in[t]
+    return lateral_cap, grip_total, bend, tilt_y, spin, tips_cutting
+
+
+@numba.njit(cache=True, nogil=True)
 def hold_load(
     inserted: np.ndarray,  # (n,) bool
     inside_m: np.ndarray,  # (n,) inserted length inside the item [m]
@@ -64,35 +113,10 @@ def hold_load(
     out: np.ndarray,  # (N_OUT,) out
 ) -> None:
     """Fill ``out`` (layout above) for the inserted tines (at least one)."""
-    n = 0
-    centre = 0.0
-    mean_inside = 0.0
-    mx = my = mz = 0.0
-    for t in range(inserted.shape[0]):
-        if inserted[t]:
-            n += 1
-            centre += tips_fork[t, 0]
-            mean_inside += inside_m[t]
-            mx += tips_fork[t, 0]
-            my += tips_fork[t, 1]
-            # The middle of the inserted part of the channel, 0.5 * inside behind the entry.
-            mz += tips_fork[t, 2] - (depth_m[t] - 0.5 * inside_m[t])
-    centre = centre / n
-    mean_inside = mean_inside / n
-    lateral_cap = grip_total = bend = tilt_y = spin = 0.0
-    tips_cutting = 0
-    for t in range(inserted.shape[0]):
-        if inserted[t]:
-            length = inside_m[t]
-            bearing = (tear_n_per_m * length + skin_tear_n) * scale
-            grip = grip_per_m * length + ring_n
-            lever = abs(tips_fork[t, 0] - centre)  # along the row (x)
-            lateral_cap += bearing
-            grip_total += grip
-            bend += bearing * length / 4.0  # bearing load along a pin turning in flesh
-            tilt_y += grip * lever
-            spin += bearing * lever
-            tips_cutting += tip_in[t]
+    n, centre, mean_inside, mx, my, mz = _channels_middle(inserted, inside_m, depth_m, tips_fork)
+    lateral_cap, grip_total, bend, tilt_y, spin, tips_cutting = _flesh_caps(
+        inserted, inside_m, tip_in, tips_fork, centre, grip_per_m, ring_n, tear_n_per_m,
+        skin_tear_n, scale)
     axial_in = grip_total + cutting_n * tips_cutting
     # The moment about the middle of the channels: the weld's torque plus the lever of its force
     # from there to the item's origin, where the weld acts. The flesh around the tines carries

@@ -157,6 +157,19 @@ class SkewerModel:
         self.model = model
         self.material = item.material
         self._planes = _planes(item)
+        self._init_ids(model, names)
+        self._init_tine_state(model, item)
+        self._init_soft_supports(model, names, item)
+        self.split = False  # the item has split along the tine row (brittle fracture)
+        self._hold_scale = 1.0
+        self._hold_out = np.zeros(N_OUT)  # hold_load's result, reused every step
+        self._split_force_n: float | None = None
+        self._status = np.zeros(collision.N_TINES, dtype=np.int64)
+        self._init_face_tables()
+        self._init_pair_table(model)
+
+    def _init_ids(self, model: mujoco.MjModel, names: SceneNames) -> None:
+        """Ids of the bodies, site and geoms the model reads, by name."""
         self._food = model.body(names.food_body).id
         self._fork = model.body(names.fork_body).id
         self._tool_site = model.site(names.tool_site).id
@@ -165,6 +178,9 @@ class SkewerModel:
                               for g in tine}
         self._food_geom_set = set(int(g) for g in self._food_geoms)
         self._base_conaffinity = model.geom_conaffinity[self._food_geoms].copy()
+
+    def _init_tine_state(self, model: mujoco.MjModel, item: FoodItem) -> None:
+        """Per-tine state (nothing touched or inserted) and the weld that holds the item."""
         n = collision.N_TINES
         # Tine geometry in the fork-body frame: tips and the axis (+z).
         self._tips_fork = tine_tips_in_fork_m()
@@ -193,8 +209,15 @@ class SkewerModel:
         # Tips within this depth of the surface press too: the tip's indentation, plus what an
         # arched item's crown gives under a tine (foods/arch.py).
         self._share_depth_m = INDENT_AT_PUNCTURE_M + item.arch_give_m
-        # A leaf lying on supports that give (the lettuce bed's leaves, ellipsoids): pressed onto
-        # them it is punched through as over a punch test's die (``_over_soft_support``).
+
+    def _init_soft_supports(self, model: mujoco.MjModel, names: SceneNames,
+                            item: FoodItem) -> None:
+        """A leaf lying on supports that give (the lettuce bed's leaves, ellipsoids): pressed onto
+        them it is punched through as over a punch test's die (``_over_soft_support``).
+
+        Raises:
+            ValueError: a soft support that is not an ellipsoid.
+        """
         self._soft_supports: list[int] = []
         if item.sheet:
             for g in names.soft_support_geoms:
@@ -202,11 +225,9 @@ class SkewerModel:
                 if model.geom_type[gid] != mujoco.mjtGeom.mjGEOM_ELLIPSOID:
                     raise ValueError(f"soft support {g} must be an ellipsoid")
                 self._soft_supports.append(gid)
-        self.split = False  # the item has split along the tine row (brittle fracture)
-        self._hold_scale = 1.0
-        self._hold_out = np.zeros(N_OUT)  # hold_load's result, reused every step
-        self._split_force_n: float | None = None
-        self._status = np.zeros(n, dtype=np.int64)
+
+    def _init_face_tables(self) -> None:
+        """The item's face planes as padded arrays (part, face) for the compiled kernels."""
         n_parts = len(self._planes.normals)
         max_faces = max(len(p) for p in self._planes.offsets)
         self._normals = np.zeros((n_parts, max_faces, 3))
@@ -215,7 +236,9 @@ class SkewerModel:
         for i, (nrm, off) in enumerate(zip(self._planes.normals, self._planes.offsets)):
             self._normals[i, :len(off)] = nrm
             self._offsets[i, :len(off)] = off
-        # Contact scan: (geom 1, geom 2) -> the tine of a food-tine pair, else -1.
+
+    def _init_pair_table(self, model: mujoco.MjModel) -> None:
+        """The contact scan's table: (geom 1, geom 2) -> the tine of a food-tine pair, else -1."""
         tine_index = np.full(model.ngeom, -1, dtype=np.int64)
         for gid, tine in self._tine_of_geom.items():
             tine_index[gid] = tine

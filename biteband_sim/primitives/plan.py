@@ -65,6 +65,38 @@ def plan_skewer(
             force that the config cannot serve (at or above the safety force, or not above the
             skewer hysteresis).
     """
+    center = _checked_inputs(action, item_center_m, item_top_z_m, major_axis_yaw_rad, config)
+    # A major axis is a line, not a direction, and the fork is symmetric about it, so the row
+    # yaw is only defined modulo pi: take the representative in [-pi/2, pi/2), which keeps the
+    # wrist within a quarter turn of home.
+    row_yaw = major_axis_yaw_rad + math.radians(action.roll_deg)
+    row_yaw = (row_yaw + 0.5 * math.pi) % math.pi - 0.5 * math.pi
+    R_world_tool = tool_rotation(row_yaw, action.tilt_rad)
+    aim, approach_dir = _aim_and_approach(action, center, item_top_z_m, R_world_tool)
+
+    def on_line(height_over_top_m: float) -> np.ndarray:
+        # Point of the skewer line at a world height; approach_dir[2] < 0 since tilt < pi/2.
+        s = (item_top_z_m + height_over_top_m - aim[2]) / approach_dir[2]
+        return aim + s * approach_dir
+
+    return SkewerPlan(
+        R_world_tool=_frozen(R_world_tool),
+        above_pos_m=_frozen(on_line(config.above_height_m)),
+        approach_start_pos_m=_frozen(on_line(config.approach_clearance_m)),
+        approach_dir=_frozen(approach_dir),
+        max_travel_m=_max_travel_m(center, item_top_z_m, approach_dir, config),
+        lift_pos_m=_frozen(on_line(config.lift_height_m)),
+        skewer_force_n=float(action.skewer_force_n),
+    )
+
+
+def _checked_inputs(action: Action, item_center_m: np.ndarray, item_top_z_m: float,
+                    major_axis_yaw_rad: float, config: PrimitiveConfig) -> np.ndarray:
+    """The item centre as a float array (3,), after checking ``plan_skewer``'s inputs.
+
+    Raises:
+        ConfigError: as ``plan_skewer``.
+    """
     center = np.asarray(item_center_m, dtype=float)
     if center.shape != (3,) or not np.all(np.isfinite(center)):
         raise ConfigError(f"item_center_m must be 3 finite numbers [m], got {item_center_m!r}")
@@ -81,13 +113,16 @@ def plan_skewer(
             f"{config.safety_force_n}) N (skewer hysteresis, safety force), "
             f"got {action.skewer_force_n}"
         )
+    return center
 
-    # A major axis is a line, not a direction, and the fork is symmetric about it, so the row
-    # yaw is only defined modulo pi: take the representative in [-pi/2, pi/2), which keeps the
-    # wrist within a quarter turn of home.
-    row_yaw = major_axis_yaw_rad + math.radians(action.roll_deg)
-    row_yaw = (row_yaw + 0.5 * math.pi) % math.pi - 0.5 * math.pi
-    R_world_tool = tool_rotation(row_yaw, action.tilt_rad)
+
+def _aim_and_approach(action: Action, center: np.ndarray, item_top_z_m: float,
+                      R_world_tool: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The point the skewer line passes through (3,) and its direction (3,), both world.
+
+    Vertical strategies come straight down through the centre; a strategy that moves along
+    its tilted tines aims short of the centre on the top surface (``TA_AIM_SHORT_M``).
+    """
     aim = center
     if action.moves_along_tines:
         approach_dir = R_world_tool[:, 2].copy()
@@ -98,21 +133,7 @@ def plan_skewer(
         aim[2] = item_top_z_m
     else:
         approach_dir = np.array([0.0, 0.0, -1.0])
-
-    def on_line(height_over_top_m: float) -> np.ndarray:
-        # Point of the skewer line at a world height; approach_dir[2] < 0 since tilt < pi/2.
-        s = (item_top_z_m + height_over_top_m - aim[2]) / approach_dir[2]
-        return aim + s * approach_dir
-
-    return SkewerPlan(
-        R_world_tool=_frozen(R_world_tool),
-        above_pos_m=_frozen(on_line(config.above_height_m)),
-        approach_start_pos_m=_frozen(on_line(config.approach_clearance_m)),
-        approach_dir=_frozen(approach_dir),
-        max_travel_m=_max_travel_m(center, item_top_z_m, approach_dir, config),
-        lift_pos_m=_frozen(on_line(config.lift_height_m)),
-        skewer_force_n=float(action.skewer_force_n),
-    )
+    return aim, approach_dir
 
 
 def _max_travel_m(center: np.ndarray, item_top_z_m: float, approach_dir: np.ndarray,

@@ -19,7 +19,13 @@ def _run(fn, inserted, inside, depth, tip_in, origin, force, torque, flesh=FLESH
     return out
 
 
-def test_the_compiled_kernel_computes_exactly_what_its_python_source_does():
+def test_the_compiled_kernel_computes_exactly_what_its_python_source_does(monkeypatch):
+    from biteband_sim.physics import hold_kernel
+
+    _run(hold_load, [1, 0, 0, 0], [0.01] * 4, [0.01] * 4, [1] * 4, [0.0] * 3, [0.0] * 3,
+         [0.0] * 3)  # compiled before its helpers are swapped for their Python source
+    for helper in ("_channels_middle", "_flesh_caps", "_first_min", "_first_max"):
+        monkeypatch.setattr(hold_kernel, helper, getattr(hold_kernel, helper).py_func)
     rng = np.random.default_rng(0)
     for _ in range(2000):
         inserted = rng.random(4) < 0.6
