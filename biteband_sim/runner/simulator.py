@@ -6,6 +6,13 @@ view pose, RGBD render, detection box, crop, localization from depth, see
 ``biteband_sim.perception``; or ground truth plus a few mm of noise), plan, then at the control
 rate: observe -> state machine -> Cartesian set-point -> mink IK -> joint servo targets, with the
 physics (and the skewer model) stepping at 500 Hz.
+
+``Simulator.attempt`` reads as the paper's steps: perceive (``observe_context`` / ``perceive``),
+plan (``primitives.plan_skewer``), check reach (``runner.reach``), run the primitive
+(``runner.control_loop``; the force-threshold stop is ``control.force_guard``), classify (the
+state machine's result) and build the record. This module keeps the world: the item, its scene,
+the random streams, the physics stepping.
+
 The world persists: after a failure the item stays where it ended; after a success, or when the
 item left the plate, a fresh item is sampled when the next attempt starts.
 """
@@ -389,7 +396,7 @@ class Simulator:
             return context.centre_m, context.top_z_m, context.yaw_rad
         return self.perceive()
 
-    def _attempt_record(self, action: Action, res: AttemptResult, state: PrimitiveState | None,
+    def _attempt_record(self, action: Action, res: AttemptResult, state: MachineState | None,
                         t0: float, steps0: int, wall0: float) -> AttemptRecord:
         """The record of a finished primitive run (``item_replaced`` set later)."""
         return AttemptRecord(
