@@ -160,7 +160,8 @@ def _run_attempt(args: argparse.Namespace) -> int:
         else:
             from biteband_sim.recording import AttemptRecorder  # rerun: only when recording
 
-            recorder = AttemptRecorder(record_path, sim.model, _recorded_bodies(sim))
+            recorder = AttemptRecorder(record_path, sim.model, _recorded_bodies(sim),
+                                       camera=sim.scene.names.camera)
             try:
                 record = sim.attempt(action, recorder=recorder)
             except BaseException:

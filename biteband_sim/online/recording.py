@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 import rerun as rr
+import rerun.blueprint as rrb
 
 from biteband_sim.actions import ACTION_NAMES
 from biteband_sim.errors import OutputPathError
@@ -32,6 +33,9 @@ _PLATE_BODY = "plate"
 
 class LearnerAttemptRecorder(AttemptRecorder):
     """An ``AttemptRecorder`` that also logs the learner's per-strategy estimates."""
+
+    def _extra_blueprint_tabs(self) -> list[rrb.View | rrb.Container]:
+        return [rrb.TimeSeriesView(origin="/learner", name="Learner")]
 
     def log_learner(self, time_s: float, estimates: np.ndarray, bounds: np.ndarray | None,
                     probs: np.ndarray, action: int) -> None:
@@ -71,7 +75,8 @@ class LearnerRecording:
     def open(self, step: int, food: str, sim: Any) -> LearnerAttemptRecorder:
         path = self.folder / f"{self.learner}_seed{self.seed_index:03d}_try{step:03d}_{food}.rrd"
         self._time_s = float(sim.data.time)  # the choice is made at the view pose, now
-        return LearnerAttemptRecorder(path, sim.model, recorded_bodies(sim))
+        return LearnerAttemptRecorder(path, sim.model, recorded_bodies(sim),
+                                      camera=sim.scene.names.camera)
 
     def log_learner(self, recorder: LearnerAttemptRecorder, estimates: np.ndarray,
                     bounds: np.ndarray | None, probs: np.ndarray, action: int) -> None:

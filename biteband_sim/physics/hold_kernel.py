@@ -26,7 +26,13 @@ TORQUE_CAPS = slice(3, 6)  # what the flesh carries about x, y, z before the tin
 KEEP_ACROSS = 6  # share of the elastic offset kept across the tines (< 1: the flesh tears)
 KEEP_ALONG = 7  # ... and along them (< 1: the tines slide)
 TEARS = 8  # 1 where the load across the tines exceeds what the flesh carries, else 0
-N_OUT = 9
+# The loads the caps were compared with, and the caps (stored for recordings; nothing reads them
+# back in the physics).
+LATERAL = 9  # the weld's load across the tines (hypot of its fork x and y force) [N]
+LATERAL_CAP = 10  # what the flesh carries across the tines before it tears [N]
+AXIAL = 11  # the weld's load along the tines (its fork z force) [N]
+AXIAL_CAP = 12  # what the flesh carries along the tines before they slide [N]
+N_OUT = 13
 
 
 @numba.njit(cache=True, nogil=True)
@@ -121,3 +127,7 @@ def hold_load(
     out[KEEP_ACROSS] = keep_across
     out[KEEP_ALONG] = keep_along
     out[TEARS] = tears
+    out[LATERAL] = lateral_n
+    out[LATERAL_CAP] = lateral_cap
+    out[AXIAL] = axial
+    out[AXIAL_CAP] = cap_axial

@@ -240,6 +240,12 @@ class SkewerModel:
         """Distinct tines that have touched the item since ``reset_contacts`` (0..4)."""
         return int((self.ever_touched | self.inserted).sum())
 
+    @property
+    def last_hold_load(self) -> np.ndarray | None:
+        """The hold's last evaluation (``physics.hold_kernel``'s output layout: loads, caps,
+        shares kept), a copy; None while no tine is inside the item. Read-only: for recordings."""
+        return self._hold_out.copy() if self._n_inserted else None
+
     def reset_contacts(self) -> None:
         """Forget touches (call at the start of an attempt; the puncture state persists)."""
         self.ever_touched[:] = self.inserted

@@ -6,23 +6,38 @@ a recording. Data goes to a hidden temporary file next to the target and is move
 target by `close()`; on any failure the temporary file is deleted, so `path` either holds a
 complete recording (footer included, passes `rerun rrd verify`) or does not exist.
 
-Entity layout (all poses in the MuJoCo world frame, z up, metres):
+Entity layout (all poses in the MuJoCo world frame, z up, metres; paths in `entities.py`):
 
     world                         view coordinates (right-handed, z up), static
     world/<body>                  Transform3D of the body per step (data.xpos, data.xquat)
     world/<body>/<geom>           Mesh3D of each visible geom in the body frame, static
-    world/camera                  Transform3D (camera pose) and Pinhole (intrinsics), per image
+    world/camera                  Transform3D (camera pose) and Pinhole (intrinsics): with a named
+                                  `camera`, the pose per step and the pinhole (from the camera's
+                                  fovy and the image size, MuJoCo's x right, y up, looking along
+                                  -z) once; else both as `log_images` is given them
     world/camera/rgb              wrist RGB image
     world/camera/depth            wrist metric depth image [m]
+    world/plan/path               the plan's key tool positions, as a line strip (log_plan)
+    world/plan/key_positions      the same, labelled points
+    world/setpoint                the tool's Cartesian set-point, per tick (log_tick)
     wrench/force/{x,y,z,norm}     tared force in the sensor frame [N], per step
+    wrench/force/threshold        the strategy's force threshold [N], per step after log_plan
     wrench/torque/{x,y,z}         tared torque in the sensor frame [N m], per step
+    joints/<joint>/{measured,command}   joint angles [rad], per tick
+    tool/{x,y,z}/{setpoint,measured,target}   tool position [m], per tick
+    tines/{touching,pierced}/<k>  0/1 per tine, per tick; tines/inside_mm/<k> [mm]
+    hold/force/{lateral,lateral_cap,axial,axial_cap}   the weld's load and the flesh's caps [N]
+    hold/torque/{x,y,z}[_cap]     the weld's moment about the channels and its caps [N m]
     perception/view               the view-pose RGB image a context was perceived from
     perception/view/box           its detection box
     perception/crop_rgb           the 144 x 144 crop (RGB) and perception/crop_depth (depth [m])
     events/phase                  text log: the state-machine phase, when it changes
+    events/plan                   text log: the plan (threshold, reachability)
+    events/tines                  text log: a tine touches, pierces, comes out of the item
     events/outcome                text log: the outcome, at the end
     outcome                       text document: the full outcome record
 
+Every recording carries the blueprint of `blueprint.py`, so the viewer opens it in one layout.
 Time is the simulated time on the duration timeline `sim_time`; the wall-clock `log_time`
 timeline is turned off, so a recording depends only on the simulation.
 """
@@ -42,10 +57,13 @@ from typing import Self
 import mujoco
 import numpy as np
 import rerun as rr
+import rerun.blueprint as rrb
 from rerun.error_utils import catch_and_log_exceptions
 
 from biteband_sim.atomic import publish_permissions
 from biteband_sim.errors import ConfigError, InvalidChoice, OutputPathError
+from biteband_sim.recording import entities as ent
+from biteband_sim.recording.blueprint import attempt_blueprint
 from biteband_sim.recording.geom_mesh import geom_mesh_in_body, geom_rgba
 from biteband_sim.recording.output_path import check_rrd_path
 
@@ -73,14 +91,21 @@ _STEP_BUFFER_ROWS = 500
 _FLUSH_TIMEOUT_S = 60.0
 
 _WRENCH_SERIES = (
-    ("wrench/force/x", "F_x [N]"),
-    ("wrench/force/y", "F_y [N]"),
-    ("wrench/force/z", "F_z [N]"),
-    ("wrench/torque/x", "T_x [N m]"),
-    ("wrench/torque/y", "T_y [N m]"),
-    ("wrench/torque/z", "T_z [N m]"),
+    (f"{ent.WRENCH_FORCE}/x", "F_x [N]"),
+    (f"{ent.WRENCH_FORCE}/y", "F_y [N]"),
+    (f"{ent.WRENCH_FORCE}/z", "F_z [N]"),
+    (f"{ent.WRENCH_TORQUE}/x", "T_x [N m]"),
+    (f"{ent.WRENCH_TORQUE}/y", "T_y [N m]"),
+    (f"{ent.WRENCH_TORQUE}/z", "T_z [N m]"),
 )
-_FORCE_NORM_PATH, _FORCE_NORM_NAME = "wrench/force/norm", "|F| [N]"
+_FORCE_NORM_PATH, _FORCE_NORM_NAME = f"{ent.WRENCH_FORCE}/norm", "|F| [N]"
+_THRESHOLD_NAME = "force threshold [N] (stops descend, skewer)"
+_RED, _GREY = (220, 40, 40), (150, 150, 150)
+# One colour per joint / tine, shared by a joint's measured and commanded line (Tableau 10).
+_PALETTE = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189), (140, 86, 75),
+            (227, 119, 194), (127, 127, 127))
+_SETPOINT_RADIUS_M = 0.003
+_PLAN_RADIUS_M = 0.001
 
 _OUTCOME_LOG_LEVEL = {
     "success": rr.TextLogLevel.INFO,
@@ -101,7 +126,9 @@ def _remove_if_present(path: pathlib.Path) -> None:
 
 
 class AttemptRecorder:
-    """Records one attempt: static geometry, per-step poses and wrench, images, phase, outcome.
+    """Records one attempt: static geometry, per-step poses and wrench, images, phase, outcome,
+    and through the optional hooks `log_plan` / `log_tick` the plan, the set-points, the joints,
+    the tines and the hold.
 
     Use as a context manager (an exception in the block discards the file), or end with `close()`
     (keep) or `discard()` (delete); a recorder garbage-collected unclosed deletes its temporary file.
@@ -110,7 +137,7 @@ class AttemptRecorder:
         OutputPathError: at construction if `path` does not end in `.rrd`, its folder is missing
             or not writable, or rerun logging is disabled (RERUN=off); at `close()` if the file
             could not be completed or moved into place.
-        InvalidChoice: if a body name is not in the model.
+        InvalidChoice: if a body or camera name is not in the model.
         ConfigError: if body names repeat, or a logged array has the wrong shape or dtype.
     """
 
@@ -123,6 +150,7 @@ class AttemptRecorder:
         application_id: str = "biteband",
         geom_groups: Collection[int] = MUJOCO_DEFAULT_VISIBLE_GEOM_GROUPS,
         rgb_jpeg_quality: int | None = DEFAULT_RGB_JPEG_QUALITY,
+        camera: str | None = None,
     ) -> None:
         """Open the recording and log the static geometry of `body_names`.
 
@@ -133,6 +161,9 @@ class AttemptRecorder:
             application_id: rerun application id (groups recordings in the viewer).
             geom_groups: only geoms in these groups are drawn (default: MuJoCo viewer's default).
             rgb_jpeg_quality: JPEG quality 1-100 for RGB images, or None for raw pixels.
+            camera: the model camera the images of `log_images` come from: its pose is recorded
+                at every step and its pinhole (the camera's fovy, the images' size) with the
+                first image. None: pose and intrinsics only as `log_images` is given them.
         """
         self._path = check_rrd_path(path)
         if rgb_jpeg_quality is not None and not 1 <= rgb_jpeg_quality <= 100:
@@ -142,12 +173,21 @@ class AttemptRecorder:
         self._body_ids = np.array([_body_id(model, name) for name in body_names], dtype=np.intp)
         self._body_paths = [f"world/{rr.escape_entity_path_part(name)}" for name in body_names]
         self._rgb_jpeg_quality = rgb_jpeg_quality
+        self._camera_id = None if camera is None else _camera_id(model, camera)
+        self._camera_fovy_deg = None if camera is None else float(model.cam_fovy[self._camera_id])
 
         n_bodies = len(body_names)
         self._time_s = np.zeros(_STEP_BUFFER_ROWS)  # (rows,) [s]
         self._pos_world_body = np.zeros((_STEP_BUFFER_ROWS, n_bodies, 3))  # [m]
         self._quat_world_body_wxyz = np.zeros((_STEP_BUFFER_ROWS, n_bodies, 4))
         self._wrench_tared = np.zeros((_STEP_BUFFER_ROWS, 6))  # force [N], torque [N m]
+        self._pos_world_camera = np.zeros((_STEP_BUFFER_ROWS, 3))  # [m]
+        self._quat_world_camera_wxyz = np.zeros((_STEP_BUFFER_ROWS, 4))
+        self._threshold_n = np.full(_STEP_BUFFER_ROWS, np.nan)  # NaN: before log_plan
+        self._force_threshold_n: float | None = None
+        self._series = _SeriesBuffer()
+        self._setpoints: list[tuple[float, np.ndarray]] = []  # (time [s], position (3,) [m])
+        self._last_tines: tuple[np.ndarray, np.ndarray] | None = None  # touched, pierced
         self._n_buffered = 0
         self._n_steps = 0
         self._last_phase: str | None = None
@@ -173,6 +213,10 @@ class AttemptRecorder:
             self._rec = rec
             with _strict():
                 rec.send_recording_name(self._path.stem)
+                # Active as well as default: the viewer opens the file in this layout even when
+                # it already holds a layout of its own for the application.
+                rec.send_blueprint(attempt_blueprint(SIM_TIMELINE, self._extra_blueprint_tabs()),
+                                   make_active=True, make_default=True)
                 self._log_static(model, body_names, geom_groups)
         except BaseException:
             rec.disconnect()
@@ -207,13 +251,17 @@ class AttemptRecorder:
         np.take(data.xpos, self._body_ids, axis=0, out=self._pos_world_body[row], mode="clip")
         np.take(data.xquat, self._body_ids, axis=0, out=self._quat_world_body_wxyz[row], mode="clip")
         self._wrench_tared[row] = wrench
+        if self._camera_id is not None:
+            self._pos_world_camera[row] = data.cam_xpos[self._camera_id]
+            mujoco.mju_mat2Quat(self._quat_world_camera_wxyz[row], data.cam_xmat[self._camera_id])
+        self._threshold_n[row] = np.nan if self._force_threshold_n is None else self._force_threshold_n
         self._n_buffered += 1
         self._n_steps += 1
         if phase != self._last_phase:
             self._last_phase = phase
             with _strict():
                 self._rec.set_time(SIM_TIMELINE, duration=float(data.time))
-                self._rec.log("events/phase", rr.TextLog(f"phase: {phase}", level=rr.TextLogLevel.INFO), strict=True)
+                self._rec.log(ent.PHASE_LOG, rr.TextLog(f"phase: {phase}", level=rr.TextLogLevel.INFO), strict=True)
         if self._n_buffered == _STEP_BUFFER_ROWS:
             self._send_buffered_steps()
 
@@ -246,11 +294,18 @@ class AttemptRecorder:
                 f"depth_m must be (H, W) = {rgb.shape[:2]} floating metres, got {depth_m.shape} {depth_m.dtype}"
             )
         height, width = rgb.shape[:2]
+        if self._camera_fovy_deg is not None:
+            if intrinsics is not None or T_world_camera is not None:
+                raise ConfigError("this recorder takes the camera's pose and intrinsics from the model camera "
+                                  "it was given; pass neither intrinsics nor T_world_camera")
+            # MuJoCo renders with the vertical field of view fovy, square pixels, centred.
+            f_px = 0.5 * height / math.tan(0.5 * math.radians(self._camera_fovy_deg))
+            intrinsics = (f_px, f_px, 0.5 * width, 0.5 * height)
         with _strict():
             self._rec.set_time(SIM_TIMELINE, duration=float(time_s))
             if T_world_camera is not None:
                 pos_world_camera, quat_world_camera_wxyz = T_world_camera
-                self._rec.log("world/camera", _transform(pos_world_camera, quat_world_camera_wxyz), strict=True)
+                self._rec.log(ent.CAMERA, _transform(pos_world_camera, quat_world_camera_wxyz), strict=True)
             if intrinsics is not None:
                 key = (*(float(v) for v in intrinsics), width, height)
                 if key != self._logged_intrinsics:
@@ -263,18 +318,19 @@ class AttemptRecorder:
                         camera_xyz=rr.ViewCoordinates.RUB,
                         image_plane_distance=_IMAGE_PLANE_DISTANCE_M,
                     )
-                    self._rec.log("world/camera", pinhole, strict=True)
+                    # Static with a model camera: one pinhole, the frustum drawn at all times.
+                    self._rec.log(ent.CAMERA, pinhole, static=self._camera_fovy_deg is not None, strict=True)
                     self._logged_intrinsics = key
             image = rr.Image(rgb)
             if self._rgb_jpeg_quality is not None:
                 image = image.compress(jpeg_quality=self._rgb_jpeg_quality)
-            self._rec.log("world/camera/rgb", image, strict=True)
+            self._rec.log(ent.CAMERA_RGB, image, strict=True)
             # Depth as uint16 millimetres (half the size of float32 metres; a D415 resolves
             # about 1 mm at the working distance); 0 = no reading, beyond 65.5 m saturates.
             depth_mm = np.clip(np.nan_to_num(depth_m, nan=0.0, posinf=0.0) * 1000.0, 0.0,
                                DEPTH_MM_MAX)
             depth_image = rr.DepthImage(np.rint(depth_mm).astype(np.uint16), meter=1000.0)
-            self._rec.log("world/camera/depth", depth_image, strict=True)
+            self._rec.log(ent.CAMERA_DEPTH, depth_image, strict=True)
 
     def log_context(
         self,
@@ -307,13 +363,166 @@ class AttemptRecorder:
             image = rr.Image(rgb)
             if self._rgb_jpeg_quality is not None:
                 image = image.compress(jpeg_quality=self._rgb_jpeg_quality)
-            self._rec.log("perception/view", image, strict=True)
+            self._rec.log(ent.PERCEPTION_VIEW, image, strict=True)
             if x1 > x0 and y1 > y0:
                 box = rr.Boxes2D(array=[x0, y0, x1, y1], array_format=rr.Box2DFormat.XYXY, labels=["item"])
-                self._rec.log("perception/view/box", box, strict=True)
-            self._rec.log("perception/crop_rgb", rr.Image(crop_rgb), strict=True)
+                self._rec.log(ent.PERCEPTION_BOX, box, strict=True)
+            self._rec.log(ent.PERCEPTION_CROP_RGB, rr.Image(crop_rgb), strict=True)
             depth_mm = np.rint(np.clip(crop_depth_m * 1000.0, 0.0, DEPTH_MM_MAX)).astype(np.uint16)
-            self._rec.log("perception/crop_depth", rr.DepthImage(depth_mm, meter=1000.0), strict=True)
+            self._rec.log(ent.PERCEPTION_CROP_DEPTH, rr.DepthImage(depth_mm, meter=1000.0), strict=True)
+
+    def log_plan(
+        self,
+        time_s: float,
+        *,
+        key_positions_m: Mapping[str, np.ndarray],
+        R_world_tool: np.ndarray,
+        force_threshold_n: float,
+        planning_error: str | None = None,
+    ) -> None:
+        """Record the plan: its key tool positions as a path in the 3D scene, the strategy's
+        force threshold (drawn beside the force from here on) and the reachability verdict.
+
+        Args:
+            time_s: simulated time of planning [s].
+            key_positions_m: name -> (3,) tool position in the world [m], in the order the motion
+                visits them (e.g. above, approach, deepest, lift).
+            R_world_tool: (3, 3) the tool orientation the plan holds.
+            force_threshold_n: the tared force magnitude that stops the push [N].
+            planning_error: why the plan cannot be executed, or None.
+        """
+        self._check_open()
+        names = list(key_positions_m)
+        positions = np.array([np.asarray(key_positions_m[name], dtype=np.float64) for name in names])
+        if positions.ndim != 2 or positions.shape[1:] != (3,) or len(names) < 2:
+            raise ConfigError(f"key_positions_m must map at least two names to (3,) positions [m], got {positions.shape}")
+        if np.asarray(R_world_tool).shape != (3, 3):
+            raise ConfigError(f"R_world_tool must be (3, 3), got {np.asarray(R_world_tool).shape}")
+        if not math.isfinite(force_threshold_n) or force_threshold_n <= 0.0:
+            raise ConfigError(f"force_threshold_n must be a positive force [N], got {force_threshold_n}")
+        self._force_threshold_n = float(force_threshold_n)
+        verdict = "reachable" if planning_error is None else planning_error
+        message = (f"plan: {' -> '.join(names)}; force threshold {force_threshold_n:.2f} N; {verdict}")
+        with _strict():
+            self._rec.set_time(SIM_TIMELINE, duration=float(time_s))
+            self._rec.log(ent.PLAN_PATH, rr.LineStrips3D([positions], radii=[_PLAN_RADIUS_M], colors=[_GREY]),
+                          strict=True)
+            self._rec.log(
+                ent.PLAN_KEY_POSITIONS,
+                rr.Points3D(positions, radii=[2 * _PLAN_RADIUS_M], colors=[_GREY], labels=names, show_labels=True),
+                strict=True,
+            )
+            level = rr.TextLogLevel.INFO if planning_error is None else rr.TextLogLevel.WARN
+            self._rec.log(ent.PLAN_LOG, rr.TextLog(message, level=level), strict=True)
+
+    def log_tick(
+        self,
+        time_s: float,
+        *,
+        joint_names: Sequence[str],
+        q_measured_rad: np.ndarray,
+        q_command_rad: np.ndarray,
+        setpoint_pos_m: np.ndarray,
+        target_pos_m: np.ndarray,
+        tool_pos_m: np.ndarray,
+        tine_touching: np.ndarray,
+        tine_touched: np.ndarray,
+        tine_pierced: np.ndarray,
+        tine_inside_m: np.ndarray,
+        hold: Mapping[str, object] | None = None,
+    ) -> None:
+        """Record one control tick: joints, tool and set-point, tines, the hold.
+
+        Series are buffered and sent as columns (like `log_step`); a tine's events (touched,
+        pierced, came out) go to the text log when its state changes from the last tick, so an
+        event shorter than a tick is seen only in the latched `tine_touched`.
+
+        Args:
+            time_s: simulated time of the tick [s].
+            joint_names: the arm's joints, in the order of the angle vectors.
+            q_measured_rad, q_command_rad: (n_joints,) joint angles and servo targets [rad].
+            setpoint_pos_m, target_pos_m, tool_pos_m: (3,) the Cartesian set-point, the state
+                machine's target and the tool's actual position, world [m].
+            tine_touching: (n_tines,) bool, the tine touches the item now.
+            tine_touched: (n_tines,) bool, the tine has touched the item in this attempt.
+            tine_pierced: (n_tines,) bool, the tine is inside the item.
+            tine_inside_m: (n_tines,) the length of each tine inside the item [m].
+            hold: None while no tine is inside, else the weld's load and the flesh's caps:
+                lateral_n, lateral_cap_n, axial_n, axial_cap_n [N], torque_n_m,
+                torque_cap_n_m ((3,) about the fork's x, y, z [N m]).
+        """
+        self._check_open()
+        q_measured, q_command = np.asarray(q_measured_rad, float), np.asarray(q_command_rad, float)
+        if q_measured.shape != (len(joint_names),) or q_command.shape != q_measured.shape:
+            raise ConfigError(f"joint angles must have one value per joint ({len(joint_names)}), "
+                              f"got {q_measured.shape} and {q_command.shape}")
+        positions = [np.asarray(v, float) for v in (setpoint_pos_m, tool_pos_m, target_pos_m)]
+        if any(v.shape != (3,) for v in positions):
+            raise ConfigError("setpoint_pos_m, target_pos_m and tool_pos_m must be (3,) positions [m]")
+        touching, touched, pierced = (np.asarray(v, bool) for v in (tine_touching, tine_touched, tine_pierced))
+        inside_m = np.asarray(tine_inside_m, float)
+        if not touching.shape == touched.shape == pierced.shape == inside_m.shape or touching.ndim != 1:
+            raise ConfigError("the tine arrays must all be (n_tines,)")
+        t = float(time_s)
+        add = self._series.add
+        for k, joint in enumerate(joint_names):
+            path, color = f"{ent.JOINTS}/{rr.escape_entity_path_part(joint)}", _PALETTE[k % len(_PALETTE)]
+            add(f"{path}/measured", t, q_measured[k], f"{joint} measured", color, 2.0)
+            add(f"{path}/command", t, q_command[k], f"{joint} command", color, 1.0)
+        for axis, (setpoint, tool, target) in zip("xyz", zip(*positions, strict=True), strict=True):
+            add(f"{ent.TOOL}/{axis}/setpoint", t, setpoint, f"set-point {axis}", _PALETTE[0], 1.0)
+            add(f"{ent.TOOL}/{axis}/measured", t, tool, f"tool {axis}", _PALETTE[1], 2.0)
+            add(f"{ent.TOOL}/{axis}/target", t, target, f"state machine target {axis}", _GREY, 1.0)
+        for k in range(touching.shape[0]):
+            color = _PALETTE[k % len(_PALETTE)]
+            add(f"{ent.TINES}/touching/{k}", t, float(touching[k]), f"tine {k} touching", color, 2.0)
+            add(f"{ent.TINES}/pierced/{k}", t, float(pierced[k]), f"tine {k} pierced", color, 2.0)
+            depth_mm = 1000.0 * float(inside_m[k]) if pierced[k] else 0.0
+            add(f"{ent.TINES}/inside_mm/{k}", t, depth_mm, f"tine {k} inside [mm]", color, 2.0)
+        if hold is not None:
+            self._add_hold(t, hold)
+        self._setpoints.append((t, positions[0].copy()))
+        self._log_tine_events(t, touched, pierced)
+        if len(self._setpoints) >= _STEP_BUFFER_ROWS:
+            with _strict():
+                self._send_buffered_ticks()
+
+    def _add_hold(self, t: float, hold: Mapping[str, object]) -> None:
+        add = self._series.add
+        force = f"{ent.HOLD}/force"
+        try:
+            add(f"{force}/lateral", t, float(hold["lateral_n"]), "across the tines [N]", _PALETTE[0], 2.0)
+            add(f"{force}/lateral_cap", t, float(hold["lateral_cap_n"]), "cap across (tears) [N]", _PALETTE[0], 1.0)
+            add(f"{force}/axial", t, abs(float(hold["axial_n"])), "|along the tines| [N]", _PALETTE[1], 2.0)
+            add(f"{force}/axial_cap", t, float(hold["axial_cap_n"]), "cap along (slides) [N]", _PALETTE[1], 1.0)
+            torque = np.asarray(hold["torque_n_m"], float)
+            caps = np.asarray(hold["torque_cap_n_m"], float)
+        except KeyError as err:
+            raise ConfigError(f"hold lacks {err}; it needs lateral_n, lateral_cap_n, axial_n, axial_cap_n, "
+                              "torque_n_m, torque_cap_n_m") from err
+        if torque.shape != (3,) or caps.shape != (3,):
+            raise ConfigError("hold torque_n_m and torque_cap_n_m must be (3,) [N m]")
+        for k, axis in enumerate("xyz"):
+            color = _PALETTE[k]
+            add(f"{ent.HOLD}/torque/{axis}", t, abs(float(torque[k])), f"|T_{axis}| [N m]", color, 2.0)
+            add(f"{ent.HOLD}/torque/{axis}_cap", t, float(caps[k]), f"cap {axis} (turns) [N m]", color, 1.0)
+
+    def _log_tine_events(self, t: float, touched: np.ndarray, pierced: np.ndarray) -> None:
+        was_touched, was_pierced = self._last_tines or (np.zeros_like(touched), np.zeros_like(pierced))
+        events = []
+        for k in range(touched.shape[0]):
+            if touched[k] and not was_touched[k]:
+                events.append((f"tine {k} touched the item", rr.TextLogLevel.INFO))
+            if pierced[k] and not was_pierced[k]:
+                events.append((f"tine {k} pierced the item", rr.TextLogLevel.INFO))
+            if was_pierced[k] and not pierced[k]:
+                events.append((f"tine {k} came out of the item", rr.TextLogLevel.WARN))
+        self._last_tines = (touched.copy(), pierced.copy())
+        if events:
+            with _strict():
+                self._rec.set_time(SIM_TIMELINE, duration=t)
+                for text, level in events:
+                    self._rec.log(ent.TINE_LOG, rr.TextLog(text, level=level), strict=True)
 
     def log_outcome(self, time_s: float, result: Mapping[str, object]) -> None:
         """Record the attempt's outcome: a one-line text log entry and the full record as a table.
@@ -331,8 +540,8 @@ class AttemptRecorder:
         with _strict():
             self._rec.set_time(SIM_TIMELINE, duration=float(time_s))
             level = _OUTCOME_LOG_LEVEL.get(outcome, rr.TextLogLevel.INFO)
-            self._rec.log("events/outcome", rr.TextLog(summary, level=level), strict=True)
-            self._rec.log("outcome", rr.TextDocument(document, media_type=rr.MediaType.MARKDOWN), strict=True)
+            self._rec.log(ent.OUTCOME_LOG, rr.TextLog(summary, level=level), strict=True)
+            self._rec.log(ent.OUTCOME, rr.TextDocument(document, media_type=rr.MediaType.MARKDOWN), strict=True)
 
     def close(self) -> None:
         """Finish the file and move it onto `path`. Idempotent.
@@ -346,6 +555,7 @@ class AttemptRecorder:
         try:
             with _strict():
                 self._send_buffered_steps()
+                self._send_buffered_ticks()
             self._rec.flush(timeout_sec=_FLUSH_TIMEOUT_S)
             self._rec.disconnect()  # drops the file sink, which writes the footer and closes the file
             if not rr.bindings.check_for_rrd_footer(self._tmp_path):
@@ -389,9 +599,11 @@ class AttemptRecorder:
             raise RuntimeError(f"recorder for {str(self._path)!r} is already closed")
 
     def _log_static(self, model: mujoco.MjModel, body_names: Sequence[str], geom_groups: Collection[int]) -> None:
-        self._rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True, strict=True)
+        self._rec.log(ent.WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True, strict=True)
         for entity, name in _WRENCH_SERIES + ((_FORCE_NORM_PATH, _FORCE_NORM_NAME),):
             self._rec.log(entity, rr.SeriesLines(names=name), static=True, strict=True)
+        self._rec.log(ent.FORCE_THRESHOLD, rr.SeriesLines(names=_THRESHOLD_NAME, colors=[_RED], widths=[2.0]),
+                      static=True, strict=True)
         skipped = []
         for body_path, body_name, body_id in zip(self._body_paths, body_names, self._body_ids, strict=True):
             first = int(model.body_geomadr[body_id])
@@ -418,7 +630,21 @@ class AttemptRecorder:
         if skipped:
             # Said in the recording itself, where whoever looks for the missing geometry looks.
             message = f"geoms not drawn (height field / SDF types are not tessellated): {', '.join(skipped)}"
-            self._rec.log("events/recorder", rr.TextLog(message, level=rr.TextLogLevel.WARN), static=True, strict=True)
+            self._rec.log(ent.RECORDER_LOG, rr.TextLog(message, level=rr.TextLogLevel.WARN), static=True, strict=True)
+
+    def _extra_blueprint_tabs(self) -> list[rrb.View | rrb.Container]:
+        """More views for the blueprint's tab group (a subclass that logs more adds them)."""
+        return []
+
+    def _send_buffered_ticks(self) -> None:
+        self._series.send(self._rec)
+        if self._setpoints:
+            times = np.array([t for t, _ in self._setpoints])
+            points = rr.Points3D.columns(positions=np.array([p for _, p in self._setpoints]),
+                                         radii=np.full(len(times), _SETPOINT_RADIUS_M))
+            self._rec.send_columns(ent.SETPOINT, indexes=[rr.TimeColumn(SIM_TIMELINE, duration=times)],
+                                   columns=points, strict=True)
+            self._setpoints = []
 
     def _send_buffered_steps(self) -> None:
         n = self._n_buffered
@@ -437,7 +663,56 @@ class AttemptRecorder:
             self._rec.send_columns(entity, indexes=time_column, columns=columns, strict=True)
         norm = rr.Scalars.columns(scalars=np.linalg.norm(wrench[:, :3], axis=1))
         self._rec.send_columns(_FORCE_NORM_PATH, indexes=time_column, columns=norm, strict=True)
+        if self._camera_id is not None:
+            transforms = rr.Transform3D.columns(
+                translation=self._pos_world_camera[:n],
+                quaternion=self._quat_world_camera_wxyz[:n][:, _WXYZ_TO_XYZW],
+            )
+            self._rec.send_columns(ent.CAMERA, indexes=time_column, columns=transforms, strict=True)
+        planned = np.isfinite(self._threshold_n[:n])
+        if planned.any():
+            threshold_time = [rr.TimeColumn(SIM_TIMELINE, duration=self._time_s[:n][planned])]
+            columns = rr.Scalars.columns(scalars=self._threshold_n[:n][planned])
+            self._rec.send_columns(ent.FORCE_THRESHOLD, indexes=threshold_time, columns=columns, strict=True)
         self._n_buffered = 0
+
+
+class _SeriesBuffer:
+    """Scalar samples per entity, sent as one column per entity; each series' name, colour and
+    width are logged (static) with its first sample."""
+
+    def __init__(self) -> None:
+        self._samples: dict[str, tuple[list[float], list[float]]] = {}
+        self._styles: dict[str, rr.SeriesLines] = {}
+        self._declared: set[str] = set()
+
+    def add(self, entity: str, time_s: float, value: float, name: str, color: tuple[int, int, int],
+            width: float) -> None:
+        samples = self._samples.get(entity)
+        if samples is None:
+            samples = self._samples[entity] = ([], [])
+            if entity not in self._declared:
+                self._styles[entity] = rr.SeriesLines(names=name, colors=[color], widths=[width])
+        samples[0].append(time_s)
+        samples[1].append(float(value))
+
+    def send(self, rec: rr.RecordingStream) -> None:
+        for entity, style in self._styles.items():
+            rec.log(entity, style, static=True, strict=True)
+            self._declared.add(entity)
+        self._styles = {}
+        for entity, (times, values) in self._samples.items():
+            rec.send_columns(entity, indexes=[rr.TimeColumn(SIM_TIMELINE, duration=np.array(times))],
+                             columns=rr.Scalars.columns(scalars=np.array(values)), strict=True)
+        self._samples = {}
+
+
+def _camera_id(model: mujoco.MjModel, name: str) -> int:
+    camera_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, name)
+    if camera_id < 0:
+        valid = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_CAMERA, i) or f"<unnamed {i}>" for i in range(model.ncam)]
+        raise InvalidChoice("camera", name, valid)
+    return camera_id
 
 
 def _body_id(model: mujoco.MjModel, name: str) -> int:

@@ -33,6 +33,7 @@ from biteband_sim.primitives import PrimitiveConfig, SkewerPrimitive, plan_skewe
 from biteband_sim.primitives.outcome import planning_failed_reason
 from biteband_sim.primitives.types import Outcome, Phase, SkewerPlan
 from biteband_sim.runner.observe import SceneObserver
+from biteband_sim.runner.record_hooks import plan_values, tick_values
 from biteband_sim.scene.background import check_background, place_item, sample_layout
 from biteband_sim.scene.compose import Scene, build_scene
 from biteband_sim.scene.ft_sensor import ForceTorqueSensor
@@ -138,7 +139,8 @@ class Recorder(Protocol):
 
     def log_outcome(self, time_s: float, result: dict[str, object]) -> None: ...
 
-    # Optional (looked up with hasattr): log_context(time_s, rgb, box_px, crop_rgb, crop_depth_m)
+    # Optional (looked up with hasattr): log_context(time_s, rgb, box_px, crop_rgb, crop_depth_m),
+    # log_plan(time_s, **plan_values(...)), log_tick(time_s, **tick_values(...)) (record_hooks.py)
 
 
 _IK_MODEL_CACHE: dict[str, tuple[mujoco.MjModel, str]] = {}
@@ -385,6 +387,8 @@ class Simulator:
             centre, top_z, yaw = self.perceive()
         plan = plan_skewer(action, centre, top_z, yaw, cfg.primitive)
         planning_error = self._check_reachable(plan)
+        if recorder is not None and hasattr(recorder, "log_plan"):  # recording hook (issue 28.7)
+            recorder.log_plan(float(d.time), **plan_values(plan, planning_error))
         primitive = SkewerPrimitive(plan, cfg.primitive)
         # Tare with the arm still and the fork touching nothing (weight compensated per pose).
         self.ft.tare(d, samples=10)
@@ -409,6 +413,9 @@ class Simulator:
             command = primitive.step(obs)
             if recorder is not None:
                 recorder.log_step(d, wrench, command.phase.value)
+                if hasattr(recorder, "log_tick"):  # recording hook (issue 28.7)
+                    recorder.log_tick(float(d.time), **tick_values(
+                        self, self._q_cmd, setpoint.pos_m, command.target_pos_m))
                 if renderer is not None and tick % image_every == 0:
                     rgb, depth = renderer.render(d)
                     recorder.log_images(float(d.time), rgb, depth)

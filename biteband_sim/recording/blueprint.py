@@ -1,0 +1,95 @@
+"""The layout every attempt recording opens in (a rerun blueprint, sent with the data).
+
+Without a blueprint the viewer guesses a layout from the data it has loaded so far, and the guess
+differs from one load to the next (plots were sometimes missing). This one is fixed:
+
+    +-------------------------------+------------------------------------+
+    | 3D scene: arm, fork, food,    | force [N] + the strategy's         |
+    | plan path, set-point, camera  | threshold                          |
+    | frustum with the RGB image    +------------------------------------+
+    |                               | torque [N m]                       |
+    +---------------+---------------+------------------------------------+
+    | wrist RGB     | wrist depth   | tabs: joints | tool | tines | hold |
+    +---------+-----+----+----------+------------------------------------+
+    | view +  | crop RGB | crop     | events (phase, tines, plan,        |
+    | box     |          | depth    | outcome)        | outcome record   |
+    +---------+----------+----------+------------------------------------+
+
+Views whose entities a recording lacks (a ground-truth attempt has no perception images) stay
+empty; nothing else moves.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import rerun.blueprint as rrb
+
+from biteband_sim.recording import entities as ent
+
+
+def _series(origin: str, name: str) -> rrb.TimeSeriesView:
+    return rrb.TimeSeriesView(origin=f"/{origin}", name=name, plot_legend=rrb.Corner2D.LeftTop)
+
+
+def attempt_blueprint(timeline: str, extra_tabs: Sequence[rrb.View | rrb.Container] = ()) -> rrb.Blueprint:
+    """The fixed layout of an attempt recording.
+
+    Args:
+        timeline: the timeline the time panel shows (the recorder's simulated time).
+        extra_tabs: more views for the tab group beside joints, tool, tines and hold.
+    """
+    scene = rrb.Spatial3DView(
+        origin=f"/{ent.WORLD}",
+        # The depth image under the pinhole would be back-projected into a 230k point cloud.
+        contents=["+ $origin/**", f"- /{ent.CAMERA_DEPTH}"],
+        name="Scene (world frame, m)",
+    )
+    wrist = rrb.Horizontal(
+        rrb.Spatial2DView(origin=f"/{ent.CAMERA_RGB}", name="Wrist RGB"),
+        rrb.Spatial2DView(origin=f"/{ent.CAMERA_DEPTH}", name="Wrist depth"),
+    )
+    perception = rrb.Horizontal(
+        rrb.Spatial2DView(origin=f"/{ent.PERCEPTION_VIEW}", name="Perceived view + box"),
+        rrb.Spatial2DView(origin=f"/{ent.PERCEPTION_CROP_RGB}", name="Crop RGB"),
+        rrb.Spatial2DView(origin=f"/{ent.PERCEPTION_CROP_DEPTH}", name="Crop depth"),
+    )
+    tabs = rrb.Tabs(
+        _series(ent.JOINTS, "Joints [rad]: measured, command"),
+        rrb.Vertical(*(_series(f"{ent.TOOL}/{axis}", f"Tool {axis} [m]") for axis in "xyz"), name="Tool vs set-point"),
+        rrb.Vertical(
+            _series(f"{ent.TINES}/touching", "Tine touching (0/1)"),
+            _series(f"{ent.TINES}/pierced", "Tine pierced (0/1)"),
+            _series(f"{ent.TINES}/inside_mm", "Tine inside the item [mm]"),
+            name="Tines",
+        ),
+        rrb.Vertical(
+            _series(f"{ent.HOLD}/force", "Hold force and caps [N]"),
+            _series(f"{ent.HOLD}/torque", "Hold torque and caps [N m]"),
+            name="Hold",
+        ),
+        *extra_tabs,
+    )
+    texts = rrb.Horizontal(
+        rrb.TextLogView(origin="/", contents=[f"+ /{ent.EVENTS}/**", f"+ /{ent.LEARNER}/**"], name="Events"),
+        rrb.TextDocumentView(origin=f"/{ent.OUTCOME}", name="Outcome"),
+        column_shares=[3, 2],
+    )
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(scene, wrist, perception, row_shares=[5, 3, 2]),
+            rrb.Vertical(
+                _series(ent.WRENCH_FORCE, "Force [N] (tared, sensor frame)"),
+                _series(ent.WRENCH_TORQUE, "Torque [N m] (tared, sensor frame)"),
+                tabs,
+                texts,
+                row_shares=[3, 2, 3, 2],
+            ),
+            column_shares=[3, 2],
+        ),
+        rrb.BlueprintPanel(state="collapsed"),
+        rrb.SelectionPanel(state="collapsed"),
+        rrb.TimePanel(timeline=timeline, state="expanded"),
+        auto_layout=False,
+        auto_views=False,
+    )
