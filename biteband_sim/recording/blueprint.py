@@ -3,17 +3,16 @@
 Without a blueprint the viewer guesses a layout from the data it has loaded so far, and the guess
 differs from one load to the next (plots were sometimes missing). This one is fixed:
 
-    +-------------------------------+------------------------------------+
-    | 3D scene: arm, fork, food,    | force [N] + the strategy's         |
-    | plan path, set-point, camera  | threshold                          |
-    | frustum with the RGB image    +------------------------------------+
-    |                               | torque [N m]                       |
-    +---------------+---------------+------------------------------------+
-    | wrist RGB     | wrist depth   | tabs: joints | tool | tines | hold |
-    +---------+-----+----+----------+------------------------------------+
-    | view +  | crop RGB | crop     | events (phase, tines, plan,        |
-    | box     |          | depth    | outcome)        | outcome record   |
-    +---------+----------+----------+------------------------------------+
+    +--------------------------------+---------------------------------------+
+    | 3D scene: arm, fork, food,     | force [N] + the strategy's threshold  |
+    | plan path, set-point, camera   +---------------------------------------+
+    | frustum with the RGB image     | torque [N m]                          |
+    |                                +---------------------------------------+
+    +---------------+----------------+ tabs: joints | tool | tines | hold    |
+    | wrist RGB     | wrist depth    |       (| learner, online runs)       |
+    +----------+----------+----------+---------------------------------------+
+    | view+box | crop RGB | crop dep.| events log         | outcome record   |
+    +----------+----------+----------+---------------------------------------+
 
 Views whose entities a recording lacks (a ground-truth attempt has no perception images) stay
 empty; nothing else moves.
@@ -54,7 +53,34 @@ def attempt_blueprint(timeline: str, extra_tabs: Sequence[rrb.View | rrb.Contain
         rrb.Spatial2DView(origin=f"/{ent.PERCEPTION_CROP_RGB}", name="Crop RGB"),
         rrb.Spatial2DView(origin=f"/{ent.PERCEPTION_CROP_DEPTH}", name="Crop depth"),
     )
-    tabs = rrb.Tabs(
+    texts = rrb.Horizontal(
+        rrb.TextLogView(origin="/", contents=[f"+ /{ent.EVENTS}/**", f"+ /{ent.LEARNER}/**"], name="Events"),
+        rrb.TextDocumentView(origin=f"/{ent.OUTCOME}", name="Outcome"),
+        column_shares=[3, 2],
+    )
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(scene, wrist, perception, row_shares=[5, 3, 2]),
+            rrb.Vertical(
+                _series(ent.WRENCH_FORCE, "Force [N] (tared, sensor frame)"),
+                _series(ent.WRENCH_TORQUE, "Torque [N m] (tared, sensor frame)"),
+                _tabs(extra_tabs),
+                texts,
+                row_shares=[3, 2, 3, 2],
+            ),
+            column_shares=[3, 2],
+        ),
+        rrb.BlueprintPanel(state="collapsed"),
+        rrb.SelectionPanel(state="collapsed"),
+        rrb.TimePanel(timeline=timeline, state="expanded"),
+        auto_layout=False,
+        auto_views=False,
+    )
+
+
+def _tabs(extra_tabs: Sequence[rrb.View | rrb.Container]) -> rrb.Tabs:
+    """The tab group of the per-tick series: joints, tool, tines, hold, and any extra."""
+    return rrb.Tabs(
         _series(ent.JOINTS, "Joints [rad]: measured, command"),
         rrb.Vertical(*(_series(f"{ent.TOOL}/{axis}", f"Tool {axis} [m]") for axis in "xyz"), name="Tool vs set-point"),
         rrb.Vertical(
@@ -69,27 +95,4 @@ def attempt_blueprint(timeline: str, extra_tabs: Sequence[rrb.View | rrb.Contain
             name="Hold",
         ),
         *extra_tabs,
-    )
-    texts = rrb.Horizontal(
-        rrb.TextLogView(origin="/", contents=[f"+ /{ent.EVENTS}/**", f"+ /{ent.LEARNER}/**"], name="Events"),
-        rrb.TextDocumentView(origin=f"/{ent.OUTCOME}", name="Outcome"),
-        column_shares=[3, 2],
-    )
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Vertical(scene, wrist, perception, row_shares=[5, 3, 2]),
-            rrb.Vertical(
-                _series(ent.WRENCH_FORCE, "Force [N] (tared, sensor frame)"),
-                _series(ent.WRENCH_TORQUE, "Torque [N m] (tared, sensor frame)"),
-                tabs,
-                texts,
-                row_shares=[3, 2, 3, 2],
-            ),
-            column_shares=[3, 2],
-        ),
-        rrb.BlueprintPanel(state="collapsed"),
-        rrb.SelectionPanel(state="collapsed"),
-        rrb.TimePanel(timeline=timeline, state="expanded"),
-        auto_layout=False,
-        auto_views=False,
     )

@@ -176,23 +176,7 @@ class AttemptRecorder:
         self._camera_id = None if camera is None else _camera_id(model, camera)
         self._camera_fovy_deg = None if camera is None else float(model.cam_fovy[self._camera_id])
 
-        n_bodies = len(body_names)
-        self._time_s = np.zeros(_STEP_BUFFER_ROWS)  # (rows,) [s]
-        self._pos_world_body = np.zeros((_STEP_BUFFER_ROWS, n_bodies, 3))  # [m]
-        self._quat_world_body_wxyz = np.zeros((_STEP_BUFFER_ROWS, n_bodies, 4))
-        self._wrench_tared = np.zeros((_STEP_BUFFER_ROWS, 6))  # force [N], torque [N m]
-        self._pos_world_camera = np.zeros((_STEP_BUFFER_ROWS, 3))  # [m]
-        self._quat_world_camera_wxyz = np.zeros((_STEP_BUFFER_ROWS, 4))
-        self._threshold_n = np.full(_STEP_BUFFER_ROWS, np.nan)  # NaN: before log_plan
-        self._force_threshold_n: float | None = None
-        self._series = _SeriesBuffer()
-        self._setpoints: list[tuple[float, np.ndarray]] = []  # (time [s], position (3,) [m])
-        self._last_tines: tuple[np.ndarray, np.ndarray] | None = None  # touched, pierced
-        self._n_buffered = 0
-        self._n_steps = 0
-        self._last_phase: str | None = None
-        self._logged_intrinsics: tuple[float, float, float, float, int, int] | None = None
-        self._closed = False
+        self._init_buffers(len(body_names))
 
         rec = rr.RecordingStream(application_id)
         if not rec.is_enabled():
@@ -213,15 +197,31 @@ class AttemptRecorder:
             self._rec = rec
             with _strict():
                 rec.send_recording_name(self._path.stem)
-                # Active as well as default: the viewer opens the file in this layout even when
-                # it already holds a layout of its own for the application.
-                rec.send_blueprint(attempt_blueprint(SIM_TIMELINE, self._extra_blueprint_tabs()),
-                                   make_active=True, make_default=True)
+                # Active and default: the file opens in this layout whatever layout the viewer held.
+                rec.send_blueprint(attempt_blueprint(SIM_TIMELINE, self._extra_blueprint_tabs()), make_active=True)
                 self._log_static(model, body_names, geom_groups)
         except BaseException:
             rec.disconnect()
             self._remove_tmp()
             raise
+
+    def _init_buffers(self, n_bodies: int) -> None:
+        self._time_s = np.zeros(_STEP_BUFFER_ROWS)  # (rows,) [s]
+        self._pos_world_body = np.zeros((_STEP_BUFFER_ROWS, n_bodies, 3))  # [m]
+        self._quat_world_body_wxyz = np.zeros((_STEP_BUFFER_ROWS, n_bodies, 4))
+        self._wrench_tared = np.zeros((_STEP_BUFFER_ROWS, 6))  # force [N], torque [N m]
+        self._pos_world_camera = np.zeros((_STEP_BUFFER_ROWS, 3))  # [m]
+        self._quat_world_camera_wxyz = np.zeros((_STEP_BUFFER_ROWS, 4))
+        self._threshold_n = np.full(_STEP_BUFFER_ROWS, np.nan)  # NaN: before log_plan
+        self._force_threshold_n: float | None = None
+        self._series = _SeriesBuffer()
+        self._setpoints: list[tuple[float, np.ndarray]] = []  # (time [s], position (3,) [m])
+        self._last_tines: tuple[np.ndarray, np.ndarray] | None = None  # touched, pierced
+        self._n_buffered = 0
+        self._n_steps = 0
+        self._last_phase: str | None = None
+        self._logged_intrinsics: tuple[float, float, float, float, int, int] | None = None
+        self._closed = False
 
     @property
     def path(self) -> pathlib.Path:
@@ -307,20 +307,7 @@ class AttemptRecorder:
                 pos_world_camera, quat_world_camera_wxyz = T_world_camera
                 self._rec.log(ent.CAMERA, _transform(pos_world_camera, quat_world_camera_wxyz), strict=True)
             if intrinsics is not None:
-                key = (*(float(v) for v in intrinsics), width, height)
-                if key != self._logged_intrinsics:
-                    fx, fy, cx, cy = key[:4]
-                    pinhole = rr.Pinhole(
-                        focal_length=[fx, fy],
-                        principal_point=[cx, cy],
-                        width=width,
-                        height=height,
-                        camera_xyz=rr.ViewCoordinates.RUB,
-                        image_plane_distance=_IMAGE_PLANE_DISTANCE_M,
-                    )
-                    # Static with a model camera: one pinhole, the frustum drawn at all times.
-                    self._rec.log(ent.CAMERA, pinhole, static=self._camera_fovy_deg is not None, strict=True)
-                    self._logged_intrinsics = key
+                self._log_pinhole(intrinsics, width, height)
             image = rr.Image(rgb)
             if self._rgb_jpeg_quality is not None:
                 image = image.compress(jpeg_quality=self._rgb_jpeg_quality)
@@ -331,6 +318,23 @@ class AttemptRecorder:
                                DEPTH_MM_MAX)
             depth_image = rr.DepthImage(np.rint(depth_mm).astype(np.uint16), meter=1000.0)
             self._rec.log(ent.CAMERA_DEPTH, depth_image, strict=True)
+
+    def _log_pinhole(self, intrinsics: tuple[float, float, float, float], width: int, height: int) -> None:
+        key = (*(float(v) for v in intrinsics), width, height)
+        if key == self._logged_intrinsics:
+            return
+        fx, fy, cx, cy = key[:4]
+        pinhole = rr.Pinhole(
+            focal_length=[fx, fy],
+            principal_point=[cx, cy],
+            width=width,
+            height=height,
+            camera_xyz=rr.ViewCoordinates.RUB,
+            image_plane_distance=_IMAGE_PLANE_DISTANCE_M,
+        )
+        # Static with a model camera: one pinhole, the frustum drawn at all times.
+        self._rec.log(ent.CAMERA, pinhole, static=self._camera_fovy_deg is not None, strict=True)
+        self._logged_intrinsics = key
 
     def log_context(
         self,
@@ -395,7 +399,8 @@ class AttemptRecorder:
         names = list(key_positions_m)
         positions = np.array([np.asarray(key_positions_m[name], dtype=np.float64) for name in names])
         if positions.ndim != 2 or positions.shape[1:] != (3,) or len(names) < 2:
-            raise ConfigError(f"key_positions_m must map at least two names to (3,) positions [m], got {positions.shape}")
+            raise ConfigError(
+                f"key_positions_m must map at least two names to (3,) positions [m], got {positions.shape}")
         if np.asarray(R_world_tool).shape != (3, 3):
             raise ConfigError(f"R_world_tool must be (3, 3), got {np.asarray(R_world_tool).shape}")
         if not math.isfinite(force_threshold_n) or force_threshold_n <= 0.0:
@@ -464,7 +469,20 @@ class AttemptRecorder:
         if not touching.shape == touched.shape == pierced.shape == inside_m.shape or touching.ndim != 1:
             raise ConfigError("the tine arrays must all be (n_tines,)")
         t = float(time_s)
+        self._add_tick_series(t, joint_names, (q_measured, q_command), positions, (touching, pierced, inside_m))
+        if hold is not None:
+            self._add_hold(t, hold)
+        self._setpoints.append((t, positions[0].copy()))
+        self._log_tine_events(t, touched, pierced)
+        if len(self._setpoints) >= _STEP_BUFFER_ROWS:
+            with _strict():
+                self._send_buffered_ticks()
+
+    def _add_tick_series(self, t: float, joint_names: Sequence[str], joints: tuple[np.ndarray, np.ndarray],
+                         positions: list[np.ndarray], tines: tuple[np.ndarray, np.ndarray, np.ndarray]) -> None:
         add = self._series.add
+        q_measured, q_command = joints
+        touching, pierced, inside_m = tines
         for k, joint in enumerate(joint_names):
             path, color = f"{ent.JOINTS}/{rr.escape_entity_path_part(joint)}", _PALETTE[k % len(_PALETTE)]
             add(f"{path}/measured", t, q_measured[k], f"{joint} measured", color, 2.0)
@@ -479,13 +497,6 @@ class AttemptRecorder:
             add(f"{ent.TINES}/pierced/{k}", t, float(pierced[k]), f"tine {k} pierced", color, 2.0)
             depth_mm = 1000.0 * float(inside_m[k]) if pierced[k] else 0.0
             add(f"{ent.TINES}/inside_mm/{k}", t, depth_mm, f"tine {k} inside [mm]", color, 2.0)
-        if hold is not None:
-            self._add_hold(t, hold)
-        self._setpoints.append((t, positions[0].copy()))
-        self._log_tine_events(t, touched, pierced)
-        if len(self._setpoints) >= _STEP_BUFFER_ROWS:
-            with _strict():
-                self._send_buffered_ticks()
 
     def _add_hold(self, t: float, hold: Mapping[str, object]) -> None:
         add = self._series.add

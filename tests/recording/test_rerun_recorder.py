@@ -34,6 +34,7 @@ XML = """
       <geom name="handle" type="box" size="0.005 0.01 0.06" material="steel"/>
       <geom name="tine" type="capsule" size="0.001 0.01" pos="0 0 -0.07"/>
       <geom name="handle_collision" type="box" size="0.005 0.01 0.06" group="3"/>
+      <camera name="wrist" pos="0 0.02 0" xyaxes="1 0 0 0 0 1" fovy="45"/>
     </body>
     <body name="food" pos="0.1 0 0.05">
       <freejoint/>
@@ -285,3 +286,106 @@ def test_importing_the_package_does_not_import_rerun() -> None:
     code = "import sys, biteband_sim.recording; assert 'rerun' not in sys.modules, 'rerun imported'"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr
+
+
+# -- the camera, the blueprint and the optional hooks ------------------------------------------
+
+JOINTS = ("joint_1", "joint_2")
+HOLD = {"lateral_n": 0.1, "lateral_cap_n": 2.0, "axial_n": -0.3, "axial_cap_n": 1.0,
+        "torque_n_m": np.array([0.01, -0.02, 0.0]), "torque_cap_n_m": np.array([0.1, 0.1, 0.1])}
+
+
+def _tick(recorder: AttemptRecorder, time_s: float, touched: list[bool], pierced: list[bool], hold: bool) -> None:
+    recorder.log_tick(
+        time_s, joint_names=JOINTS, q_measured_rad=np.array([0.1, 0.2]), q_command_rad=np.array([0.1, 0.25]),
+        setpoint_pos_m=np.array([0.0, 0.0, 0.1]), target_pos_m=np.array([0.0, 0.0, 0.05]),
+        tool_pos_m=np.array([0.0, 0.0, 0.11]), tine_touching=np.array(touched), tine_touched=np.array(touched),
+        tine_pierced=np.array(pierced), tine_inside_m=np.array([0.004, 0.0]), hold=HOLD if hold else None)
+
+
+@pytest.fixture(scope="module")
+def hooked_recording(model: mujoco.MjModel, tmp_path_factory: pytest.TempPathFactory) -> pathlib.Path:
+    path = tmp_path_factory.mktemp("hooks") / "hooks.rrd"
+    data = mujoco.MjData(model)
+    rgb = np.zeros((*IMAGE_HW, 3), dtype=np.uint8)
+    depth_m = np.full(IMAGE_HW, 0.25, dtype=np.float32)
+    with AttemptRecorder(path, model, ["fork", "food"], camera="wrist") as recorder:
+        mujoco.mj_forward(model, data)
+        recorder.log_step(data, np.zeros(6), "move_above")  # before the plan: no threshold yet
+        recorder.log_plan(data.time, key_positions_m={"above": np.array([0.0, 0.0, 0.2]),
+                                                      "deepest": np.array([0.0, 0.0, 0.0])},
+                          R_world_tool=np.eye(3), force_threshold_n=5.0)
+        states = [([False, False], [False, False]), ([True, False], [False, False]), ([True, False], [True, False]),
+                  ([True, False], [False, False])]
+        for k, (touched, pierced) in enumerate(states):
+            mujoco.mj_step(model, data)
+            recorder.log_step(data, np.zeros(6), "skewer")
+            _tick(recorder, data.time, touched, pierced, hold=any(pierced))
+            recorder.log_images(data.time, rgb, depth_m)
+    return path
+
+
+def test_a_named_camera_is_a_static_pinhole_from_its_fovy(hooked_recording: pathlib.Path) -> None:
+    chunks = _chunks(hooked_recording)
+    (matrix,) = [row for chunk in chunks if chunk.entity_path == "/world/camera" and chunk.is_static
+                 for row in chunk.to_record_batch().column("Pinhole:image_from_camera").to_pylist()]
+    f_px = 0.5 * IMAGE_HW[0] / np.tan(np.deg2rad(45.0) / 2)
+    np.testing.assert_allclose(np.reshape(matrix, (3, 3)).T, [[f_px, 0, 8.0], [0, f_px, 6.0], [0, 0, 1]], rtol=1e-6)
+
+
+def test_a_named_camera_has_its_world_pose_at_every_step(model: mujoco.MjModel, hooked_recording: pathlib.Path) -> None:
+    chunks = _chunks(hooked_recording)
+    assert _temporal_rows(chunks)["/world/camera"] == _temporal_rows(chunks)["/world/fork"] == 5
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    first = _column(chunks, "/world/camera", "Transform3D:translation")[0]
+    np.testing.assert_allclose(np.ravel(first), data.cam_xpos[model.camera("wrist").id], atol=1e-6)
+
+
+def test_a_named_camera_refuses_a_second_source_of_intrinsics(model: mujoco.MjModel, tmp_path: pathlib.Path) -> None:
+    rgb = np.zeros((*IMAGE_HW, 3), dtype=np.uint8)
+    with AttemptRecorder(tmp_path / "a.rrd", model, ["fork"], camera="wrist") as recorder:
+        with pytest.raises(ConfigError, match="intrinsics"):
+            recorder.log_images(0.0, rgb, np.zeros(IMAGE_HW, np.float32), intrinsics=INTRINSICS)
+
+
+def test_an_unknown_camera_names_the_valid_ones(model: mujoco.MjModel, tmp_path: pathlib.Path) -> None:
+    with pytest.raises(InvalidChoice, match="wrist"):
+        AttemptRecorder(tmp_path / "a.rrd", model, ["fork"], camera="eye")
+
+
+def test_every_recording_carries_its_blueprint(recording: pathlib.Path) -> None:
+    reader = RrdReader(recording)
+    assert [store.kind for store in reader.blueprints()] == ["blueprint"]
+
+
+def test_the_threshold_line_starts_with_the_plan(hooked_recording: pathlib.Path) -> None:
+    chunks = _chunks(hooked_recording)
+    assert list(np.ravel(_column(chunks, "/wrench/force/threshold", "Scalars:scalars"))) == [5.0] * 4
+    assert _temporal_rows(chunks)["/world/plan/path"] == 1
+
+
+def test_tine_events_are_logged_when_a_tine_changes(hooked_recording: pathlib.Path) -> None:
+    texts = [t[0] for t in _column(_chunks(hooked_recording), "/events/tines", "TextLog:text")]
+    assert texts == ["tine 0 touched the item", "tine 0 pierced the item", "tine 0 came out of the item"]
+
+
+def test_tick_series_hold_only_while_a_tine_is_in(hooked_recording: pathlib.Path) -> None:
+    rows = _temporal_rows(_chunks(hooked_recording))
+    assert rows["/joints/joint_1/measured"] == rows["/joints/joint_2/command"] == 4
+    assert rows["/tines/pierced/1"] == rows["/tool/z/setpoint"] == rows["/world/setpoint"] == 4
+    assert rows["/hold/force/axial_cap"] == rows["/hold/torque/z_cap"] == 1
+    axial = np.ravel(_column(_chunks(hooked_recording), "/hold/force/axial", "Scalars:scalars"))
+    assert list(axial) == [0.3]  # |load along the tines|, against its cap
+
+
+def test_bad_tick_inputs_raise_config_error(model: mujoco.MjModel, tmp_path: pathlib.Path) -> None:
+    with AttemptRecorder(tmp_path / "a.rrd", model, ["fork"]) as recorder:
+        with pytest.raises(ConfigError, match="one value per joint"):
+            recorder.log_tick(0.0, joint_names=("a",), q_measured_rad=np.zeros(2), q_command_rad=np.zeros(2),
+                              setpoint_pos_m=np.zeros(3), target_pos_m=np.zeros(3), tool_pos_m=np.zeros(3),
+                              tine_touching=np.zeros(4), tine_touched=np.zeros(4), tine_pierced=np.zeros(4),
+                              tine_inside_m=np.zeros(4))
+        with pytest.raises(ConfigError, match="force_threshold_n"):
+            recorder.log_plan(0.0, key_positions_m={"a": np.zeros(3), "b": np.ones(3)}, R_world_tool=np.eye(3),
+                              force_threshold_n=0.0)
