@@ -11,6 +11,7 @@ CAMERA_RGB = f"{CAMERA}/rgb"
 CAMERA_DEPTH = f"{CAMERA}/depth"
 PLAN_PATH = "world/plan/path"  # LineStrips3D through the plan's key tool positions
 PLAN_KEY_POSITIONS = "world/plan/key_positions"  # Points3D, labelled
+PLAN_TOOL_AXES = "world/plan/tool_axes"  # Arrows3D: the tool orientation the plan holds
 SETPOINT = "world/setpoint"  # Points3D: the tool's Cartesian set-point, per tick
 
 WRENCH_FORCE = "wrench/force"  # x, y, z, norm, threshold

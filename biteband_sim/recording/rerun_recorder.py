@@ -19,6 +19,7 @@ Entity layout (all poses in the MuJoCo world frame, z up, metres; paths in `enti
     world/camera/depth            wrist metric depth image [m]
     world/plan/path               the plan's key tool positions, as a line strip (log_plan)
     world/plan/key_positions      the same, labelled points
+    world/plan/tool_axes          the tool orientation the plan holds, at the first key position
     world/setpoint                the tool's Cartesian set-point, per tick (log_tick)
     wrench/force/{x,y,z,norm}     tared force in the sensor frame [N], per step
     wrench/force/threshold        the strategy's force threshold [N], per step after log_plan
@@ -106,6 +107,7 @@ _PALETTE = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 
             (227, 119, 194), (127, 127, 127))
 _SETPOINT_RADIUS_M = 0.003
 _PLAN_RADIUS_M = 0.001
+_TOOL_AXIS_LENGTH_M = 0.03
 
 _OUTCOME_LOG_LEVEL = {
     "success": rr.TextLogLevel.INFO,
@@ -401,8 +403,9 @@ class AttemptRecorder:
         if positions.ndim != 2 or positions.shape[1:] != (3,) or len(names) < 2:
             raise ConfigError(
                 f"key_positions_m must map at least two names to (3,) positions [m], got {positions.shape}")
-        if np.asarray(R_world_tool).shape != (3, 3):
-            raise ConfigError(f"R_world_tool must be (3, 3), got {np.asarray(R_world_tool).shape}")
+        R_world_tool = np.asarray(R_world_tool, dtype=np.float64)
+        if R_world_tool.shape != (3, 3):
+            raise ConfigError(f"R_world_tool must be (3, 3), got {R_world_tool.shape}")
         if not math.isfinite(force_threshold_n) or force_threshold_n <= 0.0:
             raise ConfigError(f"force_threshold_n must be a positive force [N], got {force_threshold_n}")
         self._force_threshold_n = float(force_threshold_n)
@@ -417,6 +420,10 @@ class AttemptRecorder:
                 rr.Points3D(positions, radii=[2 * _PLAN_RADIUS_M], colors=[_GREY], labels=names, show_labels=True),
                 strict=True,
             )
+            # The held tool orientation, drawn at the first key position: x red, y green, z blue.
+            axes = rr.Arrows3D(vectors=_TOOL_AXIS_LENGTH_M * R_world_tool.T, origins=np.repeat(positions[:1], 3, axis=0),
+                               colors=[(230, 60, 60), (60, 180, 60), (60, 90, 230)])
+            self._rec.log(ent.PLAN_TOOL_AXES, axes, strict=True)
             level = rr.TextLogLevel.INFO if planning_error is None else rr.TextLogLevel.WARN
             self._rec.log(ent.PLAN_LOG, rr.TextLog(message, level=level), strict=True)
 

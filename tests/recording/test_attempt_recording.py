@@ -182,6 +182,8 @@ def test_the_planned_path_and_the_setpoints_are_in_the_scene(recorded: Recorded)
     assert np.shape(strip) == (1, 4, 3)
     (labels,) = _values(recorded.chunks, "/world/plan/key_positions", "Points3D:labels")
     assert labels == ["above", "approach", "deepest", "lift"]
+    (vectors,) = _values(recorded.chunks, "/world/plan/tool_axes", "Arrows3D:vectors")
+    np.testing.assert_allclose(np.linalg.norm(vectors, axis=1), 0.03, rtol=1e-6)  # the tool's unit axes
     rows = _rows(recorded.chunks)
     assert rows["/world/setpoint"] == rows["/tool/z/setpoint"] == rows["/tool/z/measured"] > 100
 
