@@ -421,7 +421,8 @@ class AttemptRecorder:
                 strict=True,
             )
             # The held tool orientation, drawn at the first key position: x red, y green, z blue.
-            axes = rr.Arrows3D(vectors=_TOOL_AXIS_LENGTH_M * R_world_tool.T, origins=np.repeat(positions[:1], 3, axis=0),
+            axes = rr.Arrows3D(vectors=_TOOL_AXIS_LENGTH_M * R_world_tool.T,
+                               origins=np.repeat(positions[:1], 3, axis=0),
                                colors=[(230, 60, 60), (60, 180, 60), (60, 90, 230)])
             self._rec.log(ent.PLAN_TOOL_AXES, axes, strict=True)
             level = rr.TextLogLevel.INFO if planning_error is None else rr.TextLogLevel.WARN
