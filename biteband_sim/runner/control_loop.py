@@ -16,6 +16,7 @@ from biteband_sim.control.cartesian import CartesianSetpoint
 from biteband_sim.errors import PlanningError
 from biteband_sim.primitives import SkewerPrimitive
 from biteband_sim.primitives.types import Command, Phase, SkewerPlan
+from biteband_sim.runner.record_hooks import tick_values
 from biteband_sim.runner.wrist_camera import WristRenderer
 
 if TYPE_CHECKING:
@@ -101,6 +102,9 @@ class ControlLoop:
         if recorder is None:
             return
         recorder.log_step(d, wrench, command.phase.value)
+        if hasattr(recorder, "log_tick"):
+            recorder.log_tick(float(d.time), **tick_values(
+                self._sim, self._sim._q_cmd, self._setpoint.pos_m, command.target_pos_m))
         if self._renderer is not None and self._tick % self._image_every == 0:
             rgb, depth = self._renderer.render(d)
             recorder.log_images(float(d.time), rgb, depth)

@@ -43,6 +43,7 @@ from biteband_sim.primitives.types import AttemptResult, Outcome
 from biteband_sim.runner.control_loop import ControlLoop
 from biteband_sim.runner.observe import SceneObserver
 from biteband_sim.runner.reach import check_reachable
+from biteband_sim.runner.record_hooks import plan_values
 from biteband_sim.scene.background import check_background, place_item, sample_layout
 from biteband_sim.scene.compose import Scene, build_scene
 from biteband_sim.scene.ft_sensor import ForceTorqueSensor
@@ -131,7 +132,9 @@ class Recorder(Protocol):
 
     def log_outcome(self, time_s: float, result: dict[str, object]) -> None: ...
 
-    # Optional (looked up with hasattr): log_context(time_s, rgb, box_px, crop_rgb, crop_depth_m)
+    # Optional (looked up with hasattr): log_context(time_s, rgb, box_px, crop_rgb, crop_depth_m),
+    # log_plan(time_s, **runner.record_hooks.plan_values(...)) once after planning, and
+    # log_tick(time_s, **runner.record_hooks.tick_values(...)) at every control tick.
 
 
 _IK_MODEL_CACHE: dict[str, tuple[mujoco.MjModel, str]] = {}
@@ -362,6 +365,8 @@ class Simulator:
         centre, top_z, yaw = self._aim(context)
         plan = plan_skewer(action, centre, top_z, yaw, self.config.primitive)
         planning_error = check_reachable(self.ik, self.scene.home_qpos_rad, plan)
+        if recorder is not None and hasattr(recorder, "log_plan"):
+            recorder.log_plan(float(self.data.time), **plan_values(plan, planning_error))
         primitive = SkewerPrimitive(plan, self.config.primitive)
         command = ControlLoop(self, plan, primitive, planning_error, recorder, t0).run()
         res = command.result
