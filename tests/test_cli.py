@@ -129,6 +129,7 @@ def test_attempt_help_lists_action_ids_and_names(capsys):
     assert all(name in out for name in FOOD_NAMES)
 
 
+@pytest.mark.slow
 def test_attempt_json_is_one_object_with_the_required_keys(first_json_run):
     assert REQUIRED_KEYS <= first_json_run.keys()
     assert first_json_run["outcome"] in OUTCOMES
@@ -137,6 +138,7 @@ def test_attempt_json_is_one_object_with_the_required_keys(first_json_run):
     assert first_json_run["sim_time_s"] > 0 and first_json_run["wall_time_s"] > 0
 
 
+@pytest.mark.slow
 def test_same_seed_gives_the_same_json_apart_from_wall_time(first_json_run, recorded_run):
     # The second run also records: recording only reads the simulation, so it must not change it.
     second = json.loads(recorded_run[1].stdout)
@@ -152,6 +154,7 @@ def _rerun_executable() -> Path | None:
     return Path(found) if found else None
 
 
+@pytest.mark.slow
 def test_record_writes_an_rrd_that_rerun_verifies(recorded_run):
     target, _ = recorded_run
     assert [p.name for p in target.parent.iterdir()] == [target.name]  # no temporary file left

@@ -13,6 +13,7 @@ def _main(argv):
     return args.func(args)
 
 
+@pytest.mark.slow
 def test_tune_writes_json_and_figures(tmp_path, capsys):
     pytest.importorskip("matplotlib")
     out = tmp_path / "run"

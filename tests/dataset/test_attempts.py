@@ -12,6 +12,8 @@ from biteband_sim.dataset import attempts
 from biteband_sim.dataset.attempts import NondeterministicContext, run_unit
 from biteband_sim.dataset.units import WorkUnit
 
+pytestmark = pytest.mark.slow  # runs physical attempts (all six actions of a unit)
+
 UNIT = WorkUnit("apple", "isolated", 3, 2)
 
 

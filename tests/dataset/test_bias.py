@@ -22,6 +22,7 @@ def report(tmp_path_factory: pytest.TempPathFactory) -> dict:
     return measure_bias(AttemptDataset.open(root), replicates=300, seed=1)
 
 
+@pytest.mark.slow
 def test_herding_is_biased_per_background_and_dr_is_not(report: dict) -> None:
     herd, dr = report["estimators"]["herding"], report["estimators"]["dr"]
     assert herd["food_background"]["rms_bias"] > 0.08  # the background shifts are 0.3
@@ -32,11 +33,13 @@ def test_herding_is_biased_per_background_and_dr_is_not(report: dict) -> None:
     assert herd["context"]["rms_bias"] > 5 * herd["mc_se"]
 
 
+@pytest.mark.slow
 def test_both_are_unbiased_for_a_food_average(report: dict) -> None:
     for e in ("herding", "dr"):
         assert abs(report["estimators"][e]["food_action"]["mean_bias"]) < 0.02
 
 
+@pytest.mark.slow
 def test_the_price_of_dr_is_variance(report: dict) -> None:
     assert report["estimators"]["dr"]["row_rmse"] > report["estimators"]["herding"]["row_rmse"]
 

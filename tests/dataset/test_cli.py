@@ -28,6 +28,7 @@ def test_info_counts_match_the_table(synthetic_dir: Path, capsys: pytest.Capture
     assert "rows 140" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_info_of_the_physical_collection(physical_dir: Path, capsys: pytest.CaptureFixture) -> None:
     assert main(["dataset", "info", str(physical_dir), "--json"]) == 0
     info = json.loads(capsys.readouterr().out)
@@ -35,6 +36,7 @@ def test_info_of_the_physical_collection(physical_dir: Path, capsys: pytest.Capt
     assert info["wall_time_s"] > 0
 
 
+@pytest.mark.slow
 def test_collect_resumes_from_the_command_line(physical_dir: Path,
                                                capsys: pytest.CaptureFixture) -> None:
     args = ["collect", "--foods", "banana", "--attempts-per-action", "1", "--seed", "7",
@@ -44,6 +46,7 @@ def test_collect_resumes_from_the_command_line(physical_dir: Path,
     assert "0 new units" in out and "6 of 6 units were already committed" in out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("argv, message", [
     (["collect", "--foods", "appel", "--attempts-per-action", "1"], "unknown food 'appel'"),
     (["collect", "--foods", "apple", "--attempts-per-action", "0"], "attempts per action"),

@@ -63,6 +63,7 @@ def test_rerun_with_the_same_arguments_collects_nothing(tmp_path: Path, scripted
     assert again.units_collected == 0 and again.units_skipped == 24 and len(scripted) == 24
 
 
+@pytest.mark.slow
 def test_append_with_larger_n_and_more_foods_adds_only_new_units(tmp_path: Path,
                                                                   scripted: list) -> None:
     collect(tmp_path / "ds", _config(1), progress=False)
@@ -159,6 +160,7 @@ def test_bad_config_is_refused() -> None:
         CollectConfig(foods=("apple", "apple"))
 
 
+@pytest.mark.slow
 def test_physical_collection_is_reproducible(physical_dir: Path, tmp_path: Path) -> None:
     ds = AttemptDataset.open(physical_dir)
     assert len(ds) == 6 and len(ds.chunks) == 2

@@ -9,6 +9,7 @@ from biteband_sim.evaluation.trials import TrialSpec, run_trial
 from biteband_sim.runner.simulator import Simulator
 
 
+@pytest.mark.slow
 def test_the_probe_only_reads_the_attempt_stays_the_same():
     spec = TrialSpec("cantaloupe", parse_action("TA-0").action_id, 1, 0)
     plain = run_trial(spec)
@@ -21,6 +22,7 @@ def test_the_probe_only_reads_the_attempt_stays_the_same():
     assert a == b
 
 
+@pytest.mark.slow
 def test_a_pierced_item_shows_the_time_and_force_of_its_first_puncture():
     sim_spec = TrialSpec("cantaloupe", parse_action("VS-0").action_id, 0, 0)
     r = probe_trial(sim_spec)
@@ -33,6 +35,7 @@ def test_a_pierced_item_shows_the_time_and_force_of_its_first_puncture():
     assert r.tilt_rad == 0.0 and r.outcome == "success"
 
 
+@pytest.mark.slow
 def test_a_grape_pushed_by_tilted_tines_is_seen_sliding_away_unpierced():
     r = probe_trial(TrialSpec("red_grape", parse_action("TA-90").action_id, 0, 0))
     assert r.touched and not r.pierced

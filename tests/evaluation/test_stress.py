@@ -10,6 +10,7 @@ from biteband_sim.evaluation.stress import (
 from biteband_sim.runner.simulator import AttemptConfig, Simulator
 
 
+@pytest.mark.slow
 def test_a_short_stress_run_counts_no_faults_and_classifies_every_attempt():
     report = run_stress(StressConfig(attempts=3, seed=1), progress=False)
     assert report["attempts"] == 3
@@ -19,6 +20,7 @@ def test_a_short_stress_run_counts_no_faults_and_classifies_every_attempt():
     assert sum(report["outcomes"].values()) == 3
 
 
+@pytest.mark.slow
 def test_a_stress_run_over_every_background_counts_no_faults_and_reports_each_background():
     report = run_stress(StressConfig(attempts=6, seed=3, foods=("kale", "banana"),
                                      backgrounds=("isolated", "wall", "lettuce")), progress=False)
@@ -30,6 +32,7 @@ def test_a_stress_run_over_every_background_counts_no_faults_and_reports_each_ba
     assert sum(sum(c.values()) for c in by_background.values()) == 6
 
 
+@pytest.mark.slow
 def test_the_background_is_drawn_after_the_rest_so_a_bare_plate_run_draws_as_before():
     # One attempt each: the same index and seed give the same food, strategy and world seed
     # whether or not backgrounds are drawn; with one background, that one is used.
@@ -55,6 +58,7 @@ def test_stress_cli_refuses_an_unknown_background_in_one_line(capsys):
     assert len(err) == 1 and "moon" in err[0] and "lettuce" in err[0]
 
 
+@pytest.mark.slow
 def test_the_monitor_flags_an_item_sunk_into_a_leaf_of_the_lettuce_bed():
     sim = Simulator("banana", 0, background="lettuce")
     monitor = _Monitor(sim)
@@ -71,6 +75,7 @@ def test_the_monitor_flags_an_item_sunk_into_a_leaf_of_the_lettuce_bed():
     assert monitor.item_tunnelled
 
 
+@pytest.mark.slow
 def test_the_monitor_flags_an_item_pushed_into_the_plate_and_non_finite_state():
     sim = Simulator("apple", 0)
     monitor = _Monitor(sim)
@@ -95,6 +100,7 @@ THROWN = [("kale", "TA-90", 1441645165), ("kale", "VS-90", 1274180394),
           ("celery", "VS-90", 1910911945)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("food,action,seed", THROWN)
 def test_an_item_pressed_on_or_landing_on_the_plate_gets_a_shallow_contact(food, action, seed):
     sim = Simulator(food, seed, AttemptConfig(aim_noise_m=STRESS_AIM_NOISE_M))
@@ -131,6 +137,7 @@ def test_an_item_pressed_on_or_landing_on_the_plate_gets_a_shallow_contact(food,
 SUNK_THROUGH_THE_BED = [41, 633, 1764, 2916]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("index", SUNK_THROUGH_THE_BED)
 def test_a_leaf_falling_onto_the_lettuce_bed_stays_above_the_plate(index):
     from biteband_sim.foods import FOOD_NAMES
@@ -147,6 +154,7 @@ def test_a_leaf_falling_onto_the_lettuce_bed_stays_above_the_plate(index):
 PRESSED_INTO_THE_BED = [804, 2629]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("index", PRESSED_INTO_THE_BED)
 def test_a_leaf_pressed_into_the_soft_bed_is_not_counted_as_tunnelled(index):
     from biteband_sim.foods import FOOD_NAMES

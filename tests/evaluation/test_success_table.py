@@ -15,6 +15,7 @@ def test_each_trial_has_its_own_seed_from_the_study_seed_and_its_coordinates():
     assert TrialSpec("apple", 1, 3, 0).seed != TrialSpec("apple", 1, 3, 1).seed
 
 
+@pytest.mark.slow
 def test_the_table_does_not_depend_on_the_number_of_workers():
     cfg = dict(foods=("apple",), actions=("VS-90", "TA-0"), trials=2, seed=4)
     one = run_success_table(TableConfig(**cfg, workers=1), progress=False).to_json_dict()
@@ -24,6 +25,7 @@ def test_the_table_does_not_depend_on_the_number_of_workers():
     assert json.dumps(one, sort_keys=True) == json.dumps(two, sort_keys=True)
 
 
+@pytest.mark.slow
 def test_the_json_carries_rates_counts_discards_real_rates_and_the_mae():
     table = run_success_table(TableConfig(foods=("apple",), actions=("VS-90",), trials=2),
                               progress=False)
@@ -36,6 +38,7 @@ def test_the_json_carries_rates_counts_discards_real_rates_and_the_mae():
     assert out["mae"] == pytest.approx(abs(rate - 1.0))
 
 
+@pytest.mark.slow
 def test_a_trial_on_another_background_samples_the_same_item_where_that_background_puts_it():
     bare = run_trial(TrialSpec("banana", 0, 0, 0))
     bed = run_trial(TrialSpec("banana", 0, 0, 0, "lettuce"))
@@ -43,6 +46,7 @@ def test_a_trial_on_another_background_samples_the_same_item_where_that_backgrou
     assert bed.food_mass_kg == bare.food_mass_kg  # the same coin, from the same seed
 
 
+@pytest.mark.slow
 def test_a_table_on_the_rim_is_scored_against_the_real_rim_rows_by_default(capsys):
     args = ["success-table", "--foods", "apple", "--actions", "VS-0", "--trials", "1",
             "--background", "wall", "--json", "--no-progress"]

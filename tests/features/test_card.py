@@ -2,8 +2,12 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from biteband_sim.features.card import card_paths, write_model_card
 from biteband_sim.features.checkpoint import save_checkpoint
+
+pytestmark = pytest.mark.slow  # trains a featurizer
 
 
 def test_card_records_data_foods_dimension_losses_and_versions(trained, tmp_path):

@@ -25,6 +25,7 @@ def cli_checkpoint(tiny_dataset_dir, tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_train_featurizer_writes_checkpoint_and_model_card(cli_checkpoint, tiny_dataset_dir):
     card = json.loads(cli_checkpoint.with_suffix(".json").read_text())
     assert card["format"] == "biteband-featurizer-card"
@@ -35,6 +36,7 @@ def test_train_featurizer_writes_checkpoint_and_model_card(cli_checkpoint, tiny_
     assert "| excluded foods | carrot |" in md and "carrot | excluded" in md
 
 
+@pytest.mark.slow
 def test_export_features_writes_the_learners_dataset(cli_checkpoint, tiny_dataset_dir, tmp_path, capsys):
     out = tmp_path / "no_carrot.npz"
     rc = main(["export-features", "--data", str(tiny_dataset_dir), "--checkpoint", str(cli_checkpoint),
@@ -65,6 +67,7 @@ def test_train_featurizer_refuses_bad_input_in_one_line(tiny_dataset_dir, tmp_pa
     assert not (tmp_path / "x.pt").exists()
 
 
+@pytest.mark.slow
 def test_wrong_dimension_and_corrupt_checkpoints_are_refused_in_one_line(cli_checkpoint, tiny_dataset_dir,
                                                                         tmp_path, capsys):
     base = ["export-features", "--data", str(tiny_dataset_dir), "--out", str(tmp_path / "x.npz"), "--quiet"]
@@ -78,6 +81,7 @@ def test_wrong_dimension_and_corrupt_checkpoints_are_refused_in_one_line(cli_che
     assert "does not exist" in _one_error_line(capsys)
 
 
+@pytest.mark.slow
 def test_featurize_prints_a_finite_vector_of_length_d(cli_checkpoint, capsys):
     pytest.importorskip("mujoco")
     assert main(["featurize", "--checkpoint", str(cli_checkpoint), "--food", "banana", "--seed", "1", "--json"]) == 0
@@ -88,6 +92,7 @@ def test_featurize_prints_a_finite_vector_of_length_d(cli_checkpoint, capsys):
     assert json.loads(capsys.readouterr().out)["checksum"] == out["checksum"]  # same seed, same context
 
 
+@pytest.mark.slow
 def test_featurize_refuses_an_unknown_food_before_rendering(cli_checkpoint, capsys):
     assert main(["featurize", "--checkpoint", str(cli_checkpoint), "--food", "bananas"]) == 2
     assert "unknown food 'bananas'" in _one_error_line(capsys)

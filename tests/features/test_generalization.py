@@ -23,6 +23,7 @@ def study(tmp_path_factory):
     return run_study(AttemptDataset.open(path), config, log=lambda m: None), root
 
 
+@pytest.mark.slow
 def test_fig2_scores_each_study_food_in_and_out_of_training(study):
     result, _ = study
     row = result["fig2"]["banana"]
@@ -33,6 +34,7 @@ def test_fig2_scores_each_study_food_in_and_out_of_training(study):
         "all_foods", "without_banana", "1_other_foods", "3_other_foods", "30_attempts", "60_attempts"]
 
 
+@pytest.mark.slow
 def test_fig3_never_trains_on_a_study_food_and_grows_the_training_set(study):
     result, _ = study
     for run in result["runs"][2:]:
@@ -42,6 +44,7 @@ def test_fig3_never_trains_on_a_study_food_and_grows_the_training_set(study):
     assert by_attempts == sorted(by_attempts) and by_attempts[0] == 30
 
 
+@pytest.mark.slow
 def test_outputs_are_written(study):
     result, root = study
     paths = write_outputs(result, root / "out")

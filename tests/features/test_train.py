@@ -12,6 +12,7 @@ from biteband_sim.features.train import TrainConfig, split_contexts, train_featu
 from .conftest import tiny_config
 
 
+@pytest.mark.slow
 def test_tiny_training_run_lowers_the_loss(tiny_dataset):
     result = train_featurizer(tiny_dataset, tiny_config(epochs=6, learning_rate=3e-3), progress=False)
     history = result.report["history"]
@@ -21,6 +22,7 @@ def test_tiny_training_run_lowers_the_loss(tiny_dataset):
     assert history[-1]["train_loss"] < history[0]["train_loss"] - 0.01
 
 
+@pytest.mark.slow
 def test_same_seed_gives_the_same_weights_and_another_seed_does_not(tiny_dataset):
     runs = [train_featurizer(tiny_dataset, tiny_config(seed=s), progress=False) for s in (5, 5, 6)]
     a, b, c = (r.model.state_dict() for r in runs)
@@ -29,6 +31,7 @@ def test_same_seed_gives_the_same_weights_and_another_seed_does_not(tiny_dataset
     assert runs[0].report["history"][-1]["train_loss"] == runs[1].report["history"][-1]["train_loss"]
 
 
+@pytest.mark.slow
 def test_training_restores_the_thread_count(tiny_dataset):
     before = torch.get_num_threads()
     train_featurizer(tiny_dataset, tiny_config(epochs=1, num_threads=2), progress=False)

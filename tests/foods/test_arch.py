@@ -38,6 +38,7 @@ def test_a_mesh_missing_the_vertical_through_its_middle_gives_nothing():
     assert arch.crown_give_m(far.vertices, far.faces, 3.0, 3.0e6) == 0.0
 
 
+@pytest.mark.slow
 def test_only_arching_cuts_give_and_pepper_strips_give_a_fraction_of_a_millimetre():
     for name in FOOD_NAMES:
         food = get_food(name)

@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from biteband_sim.foods import decompose as dec
 from biteband_sim.foods import get_food
@@ -14,6 +15,7 @@ def test_the_cache_lives_under_the_env_var(tmp_path, monkeypatch):
     assert dec.cache_dir() == tmp_path / "coacd"
 
 
+@pytest.mark.slow
 def test_a_second_build_reads_the_cache_and_gives_the_same_parts(tmp_path, monkeypatch):
     monkeypatch.setenv(dec.CACHE_ENV_VAR, str(tmp_path))
     misses0 = dec.STATS.misses
@@ -26,6 +28,7 @@ def test_a_second_build_reads_the_cache_and_gives_the_same_parts(tmp_path, monke
     assert all(a.vertices_m.tobytes() == b.vertices_m.tobytes() for a, b in zip(first, second))
 
 
+@pytest.mark.slow
 def test_a_corrupt_cache_file_is_rebuilt(tmp_path, monkeypatch):
     monkeypatch.setenv(dec.CACHE_ENV_VAR, str(tmp_path))
     good = _fresh("bell_pepper").shape_variant(1)[0]
@@ -38,6 +41,7 @@ def test_a_corrupt_cache_file_is_rebuilt(tmp_path, monkeypatch):
     assert np.load(entry)["n_parts"] == len(good)  # rewritten whole
 
 
+@pytest.mark.slow
 def test_coacd_is_deterministic_for_a_mesh(tmp_path, monkeypatch):
     monkeypatch.setenv(dec.CACHE_ENV_VAR, str(tmp_path))
     mesh = _fresh("spinach").shape_variant(2)[1]

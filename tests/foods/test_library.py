@@ -11,7 +11,11 @@ EXPECTED = ("apple", "banana", "bell_pepper", "broccoli", "cantaloupe", "carrot"
             "celery", "cherry_tomato", "grape", "honeydew", "kale", "kiwi", "lettuce", "pineapple",
             "red_grape", "spinach", "strawberry")
 SEEDS = (0, 1)
-each_food = pytest.mark.parametrize("name", EXPECTED)
+# The concave types (florets, strips, celery, leaves) run coacd on this session's cold private
+# cache (conftest.py), seconds per type: their cases are in the slow set.
+each_food = pytest.mark.parametrize("name", [
+    pytest.param(name, marks=pytest.mark.slow) if get_food(name).spec.concave else name
+    for name in EXPECTED])
 
 
 def items(name):
@@ -59,6 +63,7 @@ def _winding_number(mesh, pts):
     return (2.0 * np.arctan2(num, den)).sum(axis=1) / (4.0 * np.pi)
 
 
+@pytest.mark.slow
 @each_food
 def test_the_parts_cover_the_mesh(name):
     rng = np.random.default_rng(7)
@@ -90,6 +95,7 @@ def test_items_are_bite_sized_and_in_the_item_frame(name):
         assert item.extents_m[0] >= 0.9 * item.extents_m[1]  # x along the major axis
 
 
+@pytest.mark.slow
 @each_food
 def test_the_same_seed_gives_the_same_item_bit_for_bit(name):
     a = get_food(name).sample(np.random.default_rng(11))
@@ -108,6 +114,7 @@ def test_different_seeds_give_different_items(name):
     assert a.mass_kg != b.mass_kg and a.material != b.material and a.rgba != b.rgba
 
 
+@pytest.mark.slow  # coacd on a cold cache, every concave type
 def test_concave_types_draw_from_a_bounded_pool_of_shapes():
     for name, t in FOOD_TYPES.items():
         if t.spec.concave:

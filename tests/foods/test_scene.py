@@ -8,6 +8,7 @@ from biteband_sim.scene.compose import build_scene
 SETTLE_STEPS = 250  # 0.5 s at 2 ms
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", FOOD_NAMES)
 def test_every_type_settles_on_the_plate_without_mujoco_warnings(name):
     item = get_food(name).sample(np.random.default_rng(5))

@@ -22,6 +22,7 @@ def run_a(tiny_checkpoint, best_sets_file, tmp_path_factory):
     return out, summary
 
 
+@pytest.mark.slow
 def test_the_run_folder_holds_config_table_summary_and_figure(run_a, tiny_checkpoint):
     out, summary = run_a
     assert {p.name for p in out.iterdir()} == {"config.json", "attempts.parquet", "summary.json",
@@ -42,6 +43,7 @@ def test_the_run_folder_holds_config_table_summary_and_figure(run_a, tiny_checkp
         assert len(r["probs"]) == 6 and (r["cost_lower_bounds"] is None) == (r["learner"] != "linucb")
 
 
+@pytest.mark.slow
 def test_recordings_hold_the_learners_estimates(tiny_checkpoint, best_sets_file, tmp_path):
     from biteband_sim.online.config import ExperimentConfig
 
@@ -58,6 +60,7 @@ def test_recordings_hold_the_learners_estimates(tiny_checkpoint, best_sets_file,
     assert "/learner/success_ucb/TA-90" in paths and "/learner/cost_estimate/VS-0" in paths
 
 
+@pytest.mark.slow
 def test_same_seed_same_table_whatever_the_number_of_workers(run_a, tiny_checkpoint, best_sets_file, tmp_path):
     out_a, _ = run_a
     run_experiment(_config(tiny_checkpoint, best_sets_file), tmp_path / "b", workers=2, progress=False)
@@ -68,6 +71,7 @@ def test_same_seed_same_table_whatever_the_number_of_workers(run_a, tiny_checkpo
     assert strip(read_attempts(out_a / "attempts.parquet")) == strip(read_attempts(tmp_path / "b" / "attempts.parquet"))
 
 
+@pytest.mark.slow
 def test_cli_refuses_a_folder_with_a_different_experiment(run_a, tiny_checkpoint, best_sets_file, capsys):
     out, _ = run_a
     base = ["exp1", "--cycles", "1", "--learners", "greedy,linucb", "--seeds", "1",
@@ -100,6 +104,7 @@ def test_exp2_without_its_logged_data_is_refused(tiny_checkpoint, best_sets_file
     assert "logged data set" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_a_short_experiment_2_pretrains_and_draws_figures_7_and_8(tiny_checkpoint, best_sets_file, tmp_path):
     import numpy as np
 
@@ -123,6 +128,7 @@ def test_a_short_experiment_2_pretrains_and_draws_figures_7_and_8(tiny_checkpoin
     assert set(ucb) == {"VS", "TV", "TA"} and all(len(v) == 3 for v in ucb.values())
 
 
+@pytest.mark.slow
 def test_an_interrupted_run_resumes_from_its_finished_trials(run_a, tiny_checkpoint, best_sets_file,
                                                              tmp_path, monkeypatch):
     import biteband_sim.online.experiment as experiment

@@ -5,6 +5,8 @@ import pytest
 from biteband_sim.actions import ACTIONS
 from biteband_sim.online.worlds import REPLACED_SUCCESS, FoodWorlds
 
+pytestmark = pytest.mark.slow  # builds Simulators and runs attempts
+
 
 @pytest.fixture(scope="module")
 def worlds():

@@ -12,6 +12,8 @@ from biteband_sim.perception.context import CROP_SIZE_PX
 from biteband_sim.perception.detect import box_iou
 from biteband_sim.runner.simulator import Simulator
 
+pytestmark = pytest.mark.slow  # builds Simulators and renders
+
 
 def _true_item_mask(sim: Simulator) -> np.ndarray:
     """(H, W) item pixels from a full-resolution segmentation render (MuJoCo's renderer)."""

@@ -7,6 +7,8 @@ from biteband_sim.perception.render import WristRGBDRenderer
 from biteband_sim.runner.simulator import Simulator
 from biteband_sim.scene.background import BACKGROUNDS
 
+pytestmark = pytest.mark.slow  # builds Simulators and renders
+
 
 @pytest.mark.parametrize("background", BACKGROUNDS)
 def test_the_wrist_scene_holds_every_geom_and_renders_as_a_roomy_one_does(background,

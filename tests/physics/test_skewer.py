@@ -14,6 +14,8 @@ from biteband_sim.physics.hold_kernel import N_OUT, TORQUE, hold_load
 from biteband_sim.primitives.types import Outcome
 from biteband_sim.runner.simulator import AttemptConfig, Simulator
 
+pytestmark = pytest.mark.slow  # every test runs skewering physics on a built scene
+
 # These tests are about the skewer physics: the strategies aim from the item's true pose (plus
 # the small aim noise), not from the camera, whose errors have tests of their own.
 GROUND_TRUTH = PerceptionConfig(mode="ground_truth")

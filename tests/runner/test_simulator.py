@@ -12,6 +12,7 @@ OUTCOMES = {"success", "failure", "discarded"}
 GROUND_TRUTH = AttemptConfig(perception=PerceptionConfig(mode="ground_truth"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("action", ["VS-90", "TV-0", "TA-90"])
 def test_one_attempt_per_pitch_runs_end_to_end_and_is_classified_from_the_physics(action):
     sim = Simulator("apple", 1)
@@ -29,6 +30,7 @@ def test_one_attempt_per_pitch_runs_end_to_end_and_is_classified_from_the_physic
         assert record.hold_force_n == 0.0 or record.reason != "held"
 
 
+@pytest.mark.slow
 def test_the_same_seed_gives_the_same_attempt():
     a = Simulator("apple", 5).attempt(parse_action("TV-90")).to_json_dict()
     b = Simulator("apple", 5).attempt(parse_action("TV-90")).to_json_dict()
@@ -37,6 +39,7 @@ def test_the_same_seed_gives_the_same_attempt():
     assert a == b
 
 
+@pytest.mark.slow
 def test_after_a_failure_the_item_stays_where_it_ended_up():
     # A world-persistence test: ground-truth aiming keeps this seed's failure on the plate
     # (camera aiming at the round apple picks another roll and pushes it off the plate).
@@ -56,6 +59,7 @@ def test_an_unknown_food_names_the_modelled_ones():
         Simulator("durian", 0)
 
 
+@pytest.mark.slow
 def test_an_unreachable_item_ends_the_attempt_as_a_planning_failure_before_any_motion():
     sim = Simulator("apple", 0)
     seen = sim.observe_context()
@@ -67,6 +71,7 @@ def test_an_unreachable_item_ends_the_attempt_as_a_planning_failure_before_any_m
     assert record.tines_touched == 0
 
 
+@pytest.mark.slow
 def test_a_success_replaces_the_item_when_the_next_attempt_starts():
     sim = Simulator("apple", 0, GROUND_TRUTH)  # bookkeeping test: this seed's aim succeeds
     first = sim.attempt(parse_action("VS-90"))
@@ -77,6 +82,7 @@ def test_a_success_replaces_the_item_when_the_next_attempt_starts():
     assert sim.item is not held_item
 
 
+@pytest.mark.slow
 def test_an_ik_without_solution_mid_motion_ends_the_attempt_as_a_planning_failure(monkeypatch):
     from biteband_sim.control.ik import ArmIK
     from biteband_sim.errors import PlanningError

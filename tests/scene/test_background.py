@@ -12,6 +12,7 @@ from biteband_sim.scene.environment import PLATE_WELL_RADIUS_M
 GROUND_TRUTH = AttemptConfig(perception=PerceptionConfig(mode="ground_truth"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("background", BACKGROUNDS)
 @pytest.mark.parametrize("food", ["carrot", "banana", "broccoli"])
 def test_every_background_builds_and_settles_with_the_item_resting_on_the_plate(food, background):
@@ -58,6 +59,7 @@ def test_a_layout_is_a_seeded_draw():
         assert lo_a <= fa <= hi_a and lo_b <= fb <= hi_b
 
 
+@pytest.mark.slow
 def test_each_bed_leaf_is_a_dome_on_the_plate_whose_ellipsoid_lies_deep_in_the_plate():
     sim = Simulator("banana", 2, GROUND_TRUTH, background="lettuce")
     m, surface = sim.model, sim.scene.plate_surface_z_m
@@ -76,6 +78,7 @@ def test_each_bed_leaf_is_a_dome_on_the_plate_whose_ellipsoid_lies_deep_in_the_p
         assert lo_b - 1e-4 <= b * shrink <= hi_b + 1e-4
 
 
+@pytest.mark.slow
 def test_points_are_placed_in_a_leafs_dome_by_its_frame_and_the_plates_surface():
     sim = Simulator("banana", 2, GROUND_TRUTH, background="lettuce")
     m, d, surface = sim.model, sim.data, sim.scene.plate_surface_z_m
@@ -104,6 +107,7 @@ def test_points_are_placed_in_a_leafs_dome_by_its_frame_and_the_plates_surface()
     assert not in_dome((1.01 * a, 0.0, c - 0.001), axes)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("food", ["spinach", "kale"])
 def test_a_leaf_dropped_onto_the_bed_is_pushed_up_and_stays_above_the_plate(food):
     # A leaf slipping off the fork lands on the bed at about half a metre per second. It sinks

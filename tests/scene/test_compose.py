@@ -104,6 +104,7 @@ def test_the_skewer_weld_is_in_the_model_and_off_until_a_tine_pierces():
     assert scene.model.eq_type[eq.id] == mujoco.mjtEq.mjEQ_WELD
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("food,off_centre", [("pineapple", 0.0), ("carrot", 0.0),
                                              ("pineapple", 0.25)])
 def test_an_item_pressed_against_the_plate_does_not_sink_into_it(food, off_centre):

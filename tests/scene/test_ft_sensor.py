@@ -60,6 +60,7 @@ def test_noise_comes_from_the_given_generator():
     assert not np.array_equal(a.raw(d), a.raw(d))
 
 
+@pytest.mark.slow
 def test_an_item_hanging_still_on_the_fork_reads_its_weight_within_five_percent():
     # Ground-truth aiming: a sensor test that needs this seed's skewer to hold the item.
     sim = Simulator("apple", 0, AttemptConfig(
