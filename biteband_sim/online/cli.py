@@ -47,6 +47,9 @@ def _common(p: argparse.ArgumentParser, default_out: str) -> None:
     p.add_argument("--force", action="store_true", help="rerun into a folder that holds this same experiment")
     p.add_argument("--resume", action="store_true",
                    help="finish an interrupted run in --out: reuse its finished trials, run the rest")
+    p.add_argument("--resume-any-code", action="store_true",
+                   help="--resume even when --out was written by other code (another package "
+                        "version or source hash); config.json records both")
     p.add_argument("--record-dir", type=Path, default=None,
                    help="write rerun recordings of every try of seed index 0 of each learner here")
     p.add_argument("--json", action="store_true", help="print summary.json instead of the table")
@@ -120,7 +123,9 @@ def _run_online(args: argparse.Namespace, build: Any) -> int:
 
         config, out = build()
         summary = run_experiment(config, out, args.workers, args.force, args.record_dir,
-                                 not args.no_progress, _command(), resume=args.resume)
+                                 not args.no_progress, _command(),
+                                 resume=args.resume or args.resume_any_code,
+                                 resume_any_code=args.resume_any_code)
     except BitebandError as exc:
         return _fail(exc)
     except OSError as exc:

@@ -73,16 +73,19 @@ def experiment_key(config: ExperimentConfig, inputs: dict[str, Any]) -> str:
 
 def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force: bool = False,
                    record_dir: Path | None = None, progress: bool = True,
-                   command: str | None = None, resume: bool = False) -> dict[str, Any]:
+                   command: str | None = None, resume: bool = False,
+                   resume_any_code: bool = False) -> dict[str, Any]:
     """Run ``config`` into the run folder ``out``; returns the summary (also in summary.json).
 
     With ``resume``, the trials an interrupted run of the same experiment finished are reused
-    and only the others run; a run already complete is returned as it is.
+    and only the others run; a run already complete is returned as it is. A folder written by
+    other code (``config.json`` → ``code``: package version and source hash) is refused unless
+    ``resume_any_code``.
 
     Raises:
         ExperimentInputError, FeaturizerError: a missing or mismatched input.
-        RunFolderError: ``out`` holds another experiment, or this one without ``force`` or
-            ``resume``.
+        RunFolderError: ``out`` holds another experiment, this one without ``force`` or
+            ``resume``, or (``resume``) a run of other code without ``resume_any_code``.
         OutputPathError: ``out`` or ``record_dir`` cannot be written.
         ConfigError: ``workers < 1``.
     """
@@ -95,7 +98,7 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
     best, inputs = check_inputs(config)
     key = experiment_key(config, inputs)
     out = Path(out)
-    check_run_folder(out, key, force, resume and not force)
+    code_fields = check_run_folder(out, key, force, resume and not force, resume_any_code)
     cache = TrialCache(out, key)
     if resume and not force and (out / "attempts.parquet").is_file() \
             and (out / "summary.json").is_file():
@@ -106,7 +109,7 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
         (out / stale).unlink(missing_ok=True)  # a forced rerun never leaves old results beside new config
     write_json(out / "config.json", {
         "format": FORMAT_NAME, "format_version": FORMAT_VERSION, "experiment_key": key,
-        "package_version": biteband_sim.__version__, "command": command,
+        "package_version": biteband_sim.__version__, **code_fields, "command": command,
         "config": config.to_dict(), "inputs": inputs, "schedule": list(config.schedule),
         "max_tries": config.max_tries, "seeding": SEEDING,
         "recorded": None if record_dir is None else {"dir": str(record_dir), "seed_index": RECORDED_SEED_INDEX},

@@ -10,7 +10,15 @@ number of workers or the recording folder). Policy, checked before any work:
 * a folder with the same key already holds this run: refused unless ``force`` (then rewritten)
   or ``resume`` (its finished trials, kept under ``trials/`` while a run is in progress, are
   reused and only the rest run);
-* a non-empty folder without a run config.json: refused (it is not ours to fill).
+* a non-empty folder without a run config.json: refused (it is not ours to fill);
+* ``resume`` of a folder that other code wrote is refused unless ``any_code``: config.json's
+  ``code`` field records the package version and source hash (``biteband_sim.code_version``)
+  of the code that wrote it, and a resumed run would otherwise mix trials of two code versions
+  (a folder written before the field existed counts as other code). ``force`` needs no check:
+  it reruns everything with the code at hand.
+
+The experiment key stays the configuration's identity only: the same experiment run by other
+code is still "this experiment", so ``--force`` reruns it in place.
 """
 
 from __future__ import annotations
@@ -20,21 +28,32 @@ from pathlib import Path
 from typing import Any
 
 from biteband_sim.atomic import atomic_write
+from biteband_sim.code_version import PACKAGE_NAME, CodeIdentity, code_identity
 from biteband_sim.errors import OutputPathError
 from biteband_sim.online.errors import RunFolderError
 
 FORMAT_NAME = "biteband-online-run"
 FORMAT_VERSION = 1
+CODE_FIELD = "code"  # config.json: the CodeIdentity of the code that wrote the folder
+EARLIER_CODE_FIELD = "resumed_from_code"  # config.json: other code a --resume-any-code resume kept trials of
 
 
-def check_run_folder(out: Path, key: str, force: bool, resume: bool = False) -> None:
+def check_run_folder(out: Path, key: str, force: bool, resume: bool = False,
+                     any_code: bool = False) -> dict[str, Any]:
     """Apply the policy above; create the folder when missing.
+
+    Returns:
+        The code fields of the config.json to write: ``code`` (this process's identity) and,
+        when a resumed folder holds trials of other code, ``resumed_from_code`` (the list of
+        those codes' identities, oldest first; ``source_sha256`` None where unknown).
 
     Raises:
         RunFolderError: the folder holds another experiment, this one (without ``force`` or
-            ``resume``), or unrelated files.
+            ``resume``), unrelated files, or (``resume`` without ``force`` or ``any_code``) a run
+            written by other code.
         OutputPathError: the folder cannot be created.
     """
+    fields: dict[str, Any] = {CODE_FIELD: code_identity().to_json_dict()}
     if out.exists() and not out.is_dir():
         raise OutputPathError(f"--out {out} is a file; give a folder")
     config_path = out / "config.json"
@@ -53,10 +72,39 @@ def check_run_folder(out: Path, key: str, force: bool, resume: bool = False) -> 
             raise RunFolderError(f"--out {out} already holds a different experiment, {what}; give a new folder")
         if not (force or resume):
             raise RunFolderError(f"--out {out} already holds this experiment (key {key[:12]}); pass --resume to finish it or --force to rerun it")
+        if not force:
+            fields.update(_check_code(out, old, any_code))
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputPathError(f"cannot create --out {out}: {exc.strerror}") from None
+    return fields
+
+
+def _check_code(out: Path, old: dict[str, Any], any_code: bool) -> dict[str, Any]:
+    """The ``resumed_from_code`` field for resuming the folder whose config.json is ``old``
+    ({} when none is due); refuses other code unless ``any_code``."""
+    current = code_identity()
+    earlier = old.get(EARLIER_CODE_FIELD)
+    earlier = list(earlier) if isinstance(earlier, list) else []
+    recorded = CodeIdentity.from_json_dict(old.get(CODE_FIELD))
+    if recorded is None:
+        version = old.get("package_version")
+        written_by = f"{PACKAGE_NAME} {version}" if isinstance(version, str) else "an unknown version"
+        if not any_code:
+            raise RunFolderError(
+                f"--out {out} predates code hashing (its config.json names no source hash; "
+                f"written by {written_by}, source unknown), this is "
+                f"{current.label()}: pass --resume-any-code to resume it anyway, or --force to rerun")
+        earlier.append({"package_version": version, "source_sha256": None})
+    elif not recorded.same_code(current):
+        if not any_code:
+            raise RunFolderError(
+                f"--out {out} was written by other code, {recorded.label()}, this is "
+                f"{current.label()}: pass --resume-any-code to mix their trials anyway, or "
+                "--force to rerun")
+        earlier.append(recorded.to_json_dict())
+    return {EARLIER_CODE_FIELD: earlier} if earlier else {}
 
 
 def write_json(path: Path, payload: dict[str, Any]) -> None:

@@ -5,6 +5,7 @@ import json
 import pytest
 
 from biteband_sim.cli import main
+from biteband_sim.code_version import code_identity
 from biteband_sim.online.config import exp1_config
 from biteband_sim.online.experiment import run_experiment
 from biteband_sim.online.table import WALL_TIME_COLUMNS, read_attempts
@@ -30,6 +31,7 @@ def test_the_run_folder_holds_config_table_summary_and_figure(run_a, tiny_checkp
     cfg = json.loads((out / "config.json").read_text())
     assert cfg["inputs"]["checkpoint"]["dim"] == 8 and len(cfg["inputs"]["checkpoint"]["sha256"]) == 64
     assert cfg["schedule"] == ["apple", "banana", "grape"] and cfg["config"]["params"]["lam"] == 100.0
+    assert cfg["code"] == code_identity().to_json_dict() and "resumed_from_code" not in cfg
     assert "Wilson" in summary["best_set_definition"]
     rows = read_attempts(out / "attempts.parquet")
     for learner in ("greedy", "linucb"):
@@ -82,6 +84,31 @@ def test_cli_refuses_a_folder_with_a_different_experiment(run_a, tiny_checkpoint
     assert "different experiment" in err and len(err.splitlines()) == 1
     assert main(base) == 2
     assert "--force" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_cli_resume_refuses_a_run_of_other_code_unless_resume_any_code(run_a, tiny_checkpoint,
+                                                                       best_sets_file, tmp_path, capsys):
+    import shutil
+
+    out = tmp_path / "run"
+    shutil.copytree(run_a[0], out)
+    argv = ["exp1", "--cycles", "1", "--learners", "greedy,linucb", "--seeds", "1",
+            "--checkpoint", str(tiny_checkpoint), "--best-sets", str(best_sets_file),
+            "--out", str(out), "--no-progress", "--json"]
+    assert main([*argv, "--resume"]) == 0  # the same code: resumed (complete, nothing to run)
+    assert json.loads(capsys.readouterr().out) == json.loads((out / "summary.json").read_text())
+    cfg = json.loads((out / "config.json").read_text())
+    for code, message in (({"package_version": "0.0.9", "source_sha256": "ab" * 32, "files": 3},
+                           "written by other code, biteband-sim 0.0.9 (source abababababab)"),
+                          (None, "predates code hashing")):
+        (out / "config.json").write_text(json.dumps({**cfg, "code": code}))
+        assert main([*argv, "--resume"]) == 2
+        err = capsys.readouterr().err.strip()
+        assert message in err and code_identity().label() in err and "--resume-any-code" in err
+        assert len(err.splitlines()) == 1
+        assert main([*argv, "--resume-any-code"]) == 0
+        assert json.loads(capsys.readouterr().out) == json.loads((out / "summary.json").read_text())
 
 
 @pytest.mark.parametrize("argv, message", [
@@ -151,10 +178,21 @@ def test_an_interrupted_run_resumes_from_its_finished_trials(run_a, tiny_checkpo
         return run_trial(job)
 
     monkeypatch.setattr(experiment, "run_trial", only_linucb)
+    # Written by other code: refused, unless resume_any_code (then config.json names that code).
+    cfg = json.loads((out / "config.json").read_text())
+    other = {**cfg["code"], "source_sha256": "ab" * 32}
+    (out / "config.json").write_text(json.dumps({**cfg, "code": other}))
+    from biteband_sim.online.errors import RunFolderError
+
+    with pytest.raises(RunFolderError, match="written by other code"):
+        run_experiment(_config(tiny_checkpoint, best_sets_file), out, workers=1, progress=False,
+                       resume=True)
     summary = run_experiment(_config(tiny_checkpoint, best_sets_file), out, workers=1,
-                             progress=False, resume=True)
+                             progress=False, resume=True, resume_any_code=True)
     assert summary["timing"]["resumed_trials"] == 1
     assert not (out / "trials").exists()
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["code"] == code_identity().to_json_dict() and cfg["resumed_from_code"] == [other]
 
     def strip(rows):
         return [{k: v for k, v in r.items() if k not in WALL_TIME_COLUMNS} for r in rows]

@@ -7,9 +7,13 @@ from biteband_sim.online.run_folder import FORMAT_NAME, check_run_folder
 
 
 def _claim(folder, key, experiment="exp1"):
+    """A run folder claimed by this code."""
+    from biteband_sim.code_version import code_identity
+
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "config.json").write_text(json.dumps(
-        {"format": FORMAT_NAME, "experiment_key": key, "config": {"experiment": experiment}}))
+        {"format": FORMAT_NAME, "experiment_key": key, "code": code_identity().to_json_dict(),
+         "config": {"experiment": experiment}}))
 
 
 def test_a_missing_or_empty_folder_is_used(tmp_path):
@@ -46,3 +50,72 @@ def test_the_same_experiment_may_be_resumed(tmp_path):
     _claim(tmp_path / "other", "theirs")
     with pytest.raises(RunFolderError, match="different experiment"):
         check_run_folder(tmp_path / "other", "mine", force=False, resume=True)
+
+
+def _claim_with_code(folder, key, code, **extra):
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "config.json").write_text(json.dumps(
+        {"format": FORMAT_NAME, "experiment_key": key, "package_version": "0.0.9",
+         "code": code, "config": {"experiment": "exp1"}, **extra}))
+
+
+def _other_code():
+    return {"package_version": "0.0.9", "source_sha256": "ab" * 32, "files": 3}
+
+
+def test_every_claim_returns_this_codes_identity(tmp_path):
+    from biteband_sim.code_version import code_identity
+
+    assert check_run_folder(tmp_path / "new", "k", force=False) == {"code": code_identity().to_json_dict()}
+
+
+def test_resuming_a_folder_of_the_same_code_is_allowed(tmp_path):
+    from biteband_sim.code_version import code_identity
+
+    _claim_with_code(tmp_path / "run", "mine", code_identity().to_json_dict())
+    fields = check_run_folder(tmp_path / "run", "mine", force=False, resume=True)
+    assert fields == {"code": code_identity().to_json_dict()}
+
+
+def test_resuming_a_folder_of_other_code_is_refused_in_one_line_naming_both(tmp_path):
+    from biteband_sim.code_version import code_identity
+
+    _claim_with_code(tmp_path / "run", "mine", _other_code())
+    with pytest.raises(RunFolderError) as info:
+        check_run_folder(tmp_path / "run", "mine", force=False, resume=True)
+    message = str(info.value)
+    assert len(message.splitlines()) == 1
+    assert "biteband-sim 0.0.9 (source abababababab)" in message
+    assert code_identity().label() in message and "--resume-any-code" in message
+
+
+def test_resume_any_code_resumes_and_records_the_other_code(tmp_path):
+    from biteband_sim.code_version import code_identity
+
+    _claim_with_code(tmp_path / "run", "mine", _other_code())
+    fields = check_run_folder(tmp_path / "run", "mine", force=False, resume=True, any_code=True)
+    assert fields == {"code": code_identity().to_json_dict(), "resumed_from_code": [_other_code()]}
+    # A later resume by this code keeps the record of the mixed-in code.
+    _claim_with_code(tmp_path / "run", "mine", fields["code"], resumed_from_code=[_other_code()])
+    assert check_run_folder(tmp_path / "run", "mine", force=False, resume=True) == fields
+
+
+def test_force_reruns_a_folder_of_other_code_without_asking(tmp_path):
+    from biteband_sim.code_version import code_identity
+
+    _claim_with_code(tmp_path / "run", "mine", _other_code())
+    assert check_run_folder(tmp_path / "run", "mine", force=True) == {"code": code_identity().to_json_dict()}
+
+
+@pytest.mark.parametrize("code", [None, "abc", {"package_version": "0.0.9"},
+                                  {"package_version": "0.0.9", "source_sha256": "x", "files": 1}])
+def test_a_folder_without_a_valid_code_identity_predates_code_hashing(tmp_path, code):
+    from biteband_sim.code_version import code_identity
+
+    _claim_with_code(tmp_path / "run", "mine", code)
+    with pytest.raises(RunFolderError, match="predates code hashing") as info:
+        check_run_folder(tmp_path / "run", "mine", force=False, resume=True)
+    assert "biteband-sim 0.0.9" in str(info.value) and code_identity().label() in str(info.value)
+    assert len(str(info.value).splitlines()) == 1
+    fields = check_run_folder(tmp_path / "run", "mine", force=False, resume=True, any_code=True)
+    assert fields["resumed_from_code"] == [{"package_version": "0.0.9", "source_sha256": None}]
