@@ -38,7 +38,8 @@ def _run_collect(args: argparse.Namespace) -> int:
         config = CollectConfig(foods=foods, backgrounds=_csv(args.backgrounds),
                                attempts_per_action=args.attempts_per_action, seed=args.seed,
                                all_actions=args.all_actions, workers=args.workers)
-        report = collect(args.out, config, progress=not args.no_progress)
+        report = collect(args.out, config, progress=not args.no_progress,
+                         any_code=args.resume_any_code)
     except BitebandError as exc:
         return _fail(exc)
     except OSError as exc:
@@ -106,6 +107,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     c.add_argument("--seed", type=int, default=0, help="collection seed (default 0)")
     c.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
     c.add_argument("--out", type=Path, required=True, metavar="DIR", help="data set directory")
+    c.add_argument("--resume-any-code", action="store_true",
+                   help="add to a data set that other code (another package version or source "
+                        "hash) collected; manifest.json records both")
     c.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     c.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     c.set_defaults(func=_run_collect)

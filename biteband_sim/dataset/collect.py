@@ -23,6 +23,7 @@ from typing import Any
 
 from biteband_sim import __version__
 from biteband_sim.bandit.errors import DatasetError
+from biteband_sim.code_version import PACKAGE_NAME, CodeIdentity, code_identity
 from biteband_sim.dataset.attempts import ChunkJob, ChunkSummary, collect_chunk
 from biteband_sim.dataset.layout import (CROPS_DIR, CROPS_SUFFIX, MANIFEST_FILE, MAX_UNITS,
                                          TABLE_DIR, ChunkId, committed_chunks, table_path)
@@ -119,7 +120,8 @@ class CollectReport:
 
 def new_manifest(config: CollectConfig, attempt_config: Any) -> Manifest:
     return Manifest(seed=config.seed, attempt_config=dataclasses.asdict(attempt_config),
-                    all_actions=config.all_actions, package_version=__version__)
+                    all_actions=config.all_actions, package_version=__version__,
+                    code=code_identity().to_json_dict())
 
 
 def check_output_dir(root: Path, manifest: Manifest) -> bool:
@@ -144,6 +146,33 @@ def check_output_dir(root: Path, manifest: Manifest) -> bool:
         return False
     read_manifest(root).check_same_collection(manifest, root)
     return True
+
+
+def check_code(root: Path, any_code: bool) -> Manifest | None:
+    """Check that the data set at ``root`` was collected by this code; returns None when it
+    was, else (``any_code``) its manifest as rewritten to record the mix: ``code`` this code,
+    the old code appended to ``resumed_from_code``.
+
+    Raises:
+        DatasetError: other code (or unknown code: a data set from before code hashing)
+            without ``any_code``, in one line naming both.
+    """
+    old = read_manifest(root)
+    current = code_identity()
+    recorded = CodeIdentity.from_json_dict(old.code)
+    if recorded is not None and recorded.same_code(current):
+        return None
+    if recorded is None:
+        other = f"predates code hashing (collected by {PACKAGE_NAME} {old.package_version}, source unknown)"
+        entry: dict[str, Any] = {"package_version": old.package_version, "source_sha256": None}
+    else:
+        other = f"was collected by other code, {recorded.label()}"
+        entry = recorded.to_json_dict()
+    if not any_code:
+        raise DatasetError(f"data set {root} {other}, this is {current.label()}: pass "
+                           "--resume-any-code to add rows of this code anyway, or use a new --out")
+    return dataclasses.replace(old, code=current.to_json_dict(),
+                               resumed_from_code=(*old.resumed_from_code, entry))
 
 
 @contextlib.contextmanager
@@ -182,16 +211,18 @@ def remove_debris(root: Path) -> list[Path]:
 
 
 def collect(root: str | Path, config: CollectConfig, attempt_config: Any = None,
-            progress: bool = True) -> CollectReport:
+            progress: bool = True, any_code: bool = False) -> CollectReport:
     """Collect the units of ``config`` that ``root`` lacks; return what was done.
 
     Args:
         root: the data set directory (created with its manifest when new).
         attempt_config: the ``AttemptConfig`` (default: the defaults).
         progress: show a tqdm bar on stderr (one step per committed chunk).
+        any_code: add to a data set that other code collected (see ``check_code``).
 
     Raises:
-        OutputPathError, DatasetError: see ``check_output_dir``; another collect holds the lock.
+        OutputPathError, DatasetError: see ``check_output_dir`` and ``check_code``; another
+            collect holds the lock.
     """
     from biteband_sim.evaluation.parallel import map_trials
     from biteband_sim.runner.simulator import AttemptConfig
@@ -206,9 +237,12 @@ def collect(root: str | Path, config: CollectConfig, attempt_config: Any = None,
     with _exclusive(out):
         if not exists:
             write_manifest(out, manifest)
+        mixed = check_code(out, any_code) if exists else None
         remove_debris(out)
         plans = plan_chunks(config.foods, config.backgrounds, config.attempts_per_action,
                             config.seed, committed_chunks(out), config.chunk_units)
+        if mixed is not None and plans:
+            write_manifest(out, mixed)  # before any row of this code is committed
         jobs = [ChunkJob(str(out), p, attempt_config, manifest.config_hash, config.all_actions)
                 for p in plans]
         workers = max(1, min(config.workers, len(jobs)))

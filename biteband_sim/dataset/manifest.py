@@ -1,8 +1,12 @@
 """``manifest.json``: what identifies a data set (format, seed, attempt configuration).
 
-The manifest is written once, when a collection creates the directory, and never changed:
-every later ``collect`` into the same directory must agree with it (same seed, same
-AttemptConfig, same ``--all-actions``), so appended rows come from the same experiment.
+The manifest is written once, when a collection creates the directory: every later
+``collect`` into the same directory must agree with it (same seed, same AttemptConfig, same
+``--all-actions``), so appended rows come from the same experiment. It also records the code
+that collected it (``code``: package version and source hash, ``biteband_sim.code_version``);
+a ``collect`` by other code is refused unless ``--resume-any-code``, the one case where the
+manifest is rewritten (``code`` becomes the new code, the old one is added to
+``resumed_from_code``).
 """
 
 from __future__ import annotations
@@ -35,6 +39,10 @@ class Manifest:
         all_actions: rows carry the counterfactual ``full_loss`` / ``full_outcome``.
         package_version: ``biteband_sim.__version__`` of the collection that created it.
         crop_size_px: side of the square crops.
+        code: ``CodeIdentity.to_json_dict()`` of the code that collected it (None: unknown, a
+            data set from before code hashing, or a synthetic one).
+        resumed_from_code: identities of other code whose rows it also holds (oldest first;
+            ``source_sha256`` None where unknown), added by ``collect --resume-any-code``.
     """
 
     seed: int
@@ -44,13 +52,15 @@ class Manifest:
     crop_size_px: int = CROP_SIZE_PX
     format: str = FORMAT_NAME
     version: int = FORMAT_VERSION
+    code: dict[str, Any] | None = None
+    resumed_from_code: tuple[dict[str, Any], ...] = ()
 
     @property
     def config_hash(self) -> str:
         return config_hash(self.attempt_config)
 
     def to_json_dict(self) -> dict[str, Any]:
-        return {
+        data = {
             "format": self.format,
             "version": self.version,
             "seed": self.seed,
@@ -60,6 +70,11 @@ class Manifest:
             "attempt_config": self.attempt_config,
             "package_version": self.package_version,
         }
+        if self.code is not None:
+            data["code"] = self.code
+        if self.resumed_from_code:
+            data["resumed_from_code"] = list(self.resumed_from_code)
+        return data
 
     @classmethod
     def from_json_dict(cls, data: object, source: str) -> Manifest:
@@ -81,7 +96,10 @@ class Manifest:
                 seed=_typed(data, "seed", int), attempt_config=_typed(data, "attempt_config", dict),
                 all_actions=_typed(data, "all_actions", bool),
                 package_version=_typed(data, "package_version", str),
-                crop_size_px=_typed(data, "crop_size_px", int))
+                crop_size_px=_typed(data, "crop_size_px", int),
+                code=data["code"] if isinstance(data.get("code"), dict) else None,
+                resumed_from_code=tuple(data["resumed_from_code"])
+                if isinstance(data.get("resumed_from_code"), list) else ())
         except KeyError as exc:
             raise DatasetError(f"{source}: missing or mistyped field {exc.args[0]!r}") from None
         if data.get("config_hash") != manifest.config_hash:

@@ -47,6 +47,28 @@ def test_collect_resumes_from_the_command_line(physical_dir: Path,
 
 
 @pytest.mark.slow
+def test_collect_into_a_data_set_of_other_code_needs_resume_any_code(
+        physical_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    import shutil
+
+    from biteband_sim.code_version import code_identity
+
+    root = tmp_path / "ds"
+    shutil.copytree(physical_dir, root)
+    manifest = json.loads((root / "manifest.json").read_text())
+    manifest["code"] = {**manifest["code"], "source_sha256": "ab" * 32}
+    (root / "manifest.json").write_text(json.dumps(manifest))
+    args = ["collect", "--foods", "banana", "--attempts-per-action", "1", "--seed", "7",
+            "--out", str(root), "--no-progress"]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "collected by other code" in err
+    assert "(source abababababab)" in err and code_identity().label() in err
+    assert main([*args, "--resume-any-code"]) == 0
+    assert "6 of 6 units were already committed" in capsys.readouterr().out
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("argv, message", [
     (["collect", "--foods", "appel", "--attempts-per-action", "1"], "unknown food 'appel'"),
     (["collect", "--foods", "apple", "--attempts-per-action", "0"], "attempts per action"),

@@ -172,3 +172,53 @@ def test_physical_collection_is_reproducible(physical_dir: Path, tmp_path: Path)
     other = AttemptDataset.open(tmp_path / "again")
     for a, b in zip(ds.crops(range(6)), other.crops(range(6))):
         assert np.array_equal(a, b)
+
+
+def _rewrite_code(root: Path, code: Any) -> None:
+    import json
+
+    path = root / "manifest.json"
+    data = json.loads(path.read_text())
+    if code is None:
+        data.pop("code", None)
+    else:
+        data["code"] = code
+    path.write_text(json.dumps(data))
+
+
+def test_the_manifest_records_the_code_and_the_same_code_may_add_rows(tmp_path: Path,
+                                                                      scripted: list) -> None:
+    from biteband_sim.code_version import code_identity
+
+    root, one = tmp_path / "ds", ("apple",)
+    collect(root, _config(1, one), progress=False)
+    manifest = AttemptDataset.open(root).manifest
+    assert manifest.code == code_identity().to_json_dict() and manifest.resumed_from_code == ()
+    assert collect(root, _config(2, one), progress=False).units_collected == 12
+
+
+OTHER_CODE = {"package_version": "0.0.9", "source_sha256": "ab" * 32, "files": 3}
+
+
+@pytest.mark.parametrize("code, message", [
+    (OTHER_CODE, "was collected by other code, biteband-sim 0.0.9 (source abababababab)"),
+    (None, "predates code hashing"),
+])
+def test_other_code_may_add_rows_only_with_resume_any_code(tmp_path: Path, scripted: list,
+                                                           code: Any, message: str) -> None:
+    from biteband_sim.code_version import code_identity
+
+    root, one = tmp_path / "ds", ("apple",)
+    collect(root, _config(1, one), progress=False)
+    _rewrite_code(root, code)
+    scripted.clear()
+    with pytest.raises(DatasetError, match="--resume-any-code") as info:
+        collect(root, _config(2, one), progress=False)
+    assert message in str(info.value) and code_identity().label() in str(info.value)
+    assert len(str(info.value).splitlines()) == 1 and scripted == []
+    report = collect(root, _config(2, one), progress=False, any_code=True)
+    assert report.units_collected == 12
+    manifest = AttemptDataset.open(root).manifest
+    old = OTHER_CODE if code else {"package_version": manifest.package_version, "source_sha256": None}
+    assert manifest.code == code_identity().to_json_dict() and manifest.resumed_from_code == (old,)
+    assert collect(root, _config(2, one), progress=False).units_collected == 0  # now this code's
