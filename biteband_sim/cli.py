@@ -10,6 +10,7 @@ Subcommands:
     biteband train-featurizer / featurize / export-features  (see ``biteband_sim.features.cli``)
     biteband collect / dataset info / dataset bias  (see ``biteband_sim.dataset.cli``)
     biteband exp1 / exp2 / best-sets  (see ``biteband_sim.online.cli``)
+    biteband scene --xml OUT.xml --food NAME  (see ``biteband_sim.scene.cli``)
 
 Exit status: 0 on success, 2 on bad input (an unknown food or action, an output path that
 cannot be written, any other ``BitebandError``), always with one line on stderr and no
@@ -215,6 +216,9 @@ def build_parser() -> argparse.ArgumentParser:
     from biteband_sim.online.cli import register as register_online
 
     register_online(subparsers)
+    from biteband_sim.scene.cli import register as register_scene
+
+    register_scene(subparsers)
     return parser
 
 

@@ -1,7 +1,7 @@
 """Domain variation a real camera sees: lighting and plate colour, as seeded world parameters.
 
-Applied to a compiled model at run time (``model.light_*``, ``model.vis.headlight``,
-``model.geom_rgba`` / ``model.mat_rgba``), so the physics is untouched.
+Written into a scene's spec before it is compiled (its lights, the headlight, the plate's geoms
+and material); the physics is untouched.
 """
 
 from __future__ import annotations
@@ -43,21 +43,27 @@ def sample_domain(rng: np.random.Generator, config: PerceptionConfig) -> Domain:
     return Domain(scale, tuple(float(v) for v in direction), rgb)  # type: ignore[arg-type]
 
 
-def apply_domain(model: mujoco.MjModel, domain: Domain, plate_geoms: tuple[str, ...]) -> None:
-    """Set ``domain`` on ``model`` in place (call once per compiled model)."""
-    model.light_diffuse[:] = model.light_diffuse * domain.light_scale
-    model.light_specular[:] = model.light_specular * domain.light_scale
-    if model.nlight:
-        model.light_dir[0] = domain.light_dir
-    hl = model.vis.headlight
-    hl.diffuse[:] = np.asarray(hl.diffuse) * domain.light_scale
-    hl.ambient[:] = np.asarray(hl.ambient) * domain.light_scale
-    rgba = np.array([*domain.plate_rgb, 1.0])
-    mats = set()
+def apply_domain(spec: mujoco.MjSpec, domain: Domain, plate_geoms: tuple[str, ...]) -> None:
+    """Write ``domain`` into ``spec`` (a composed scene, before it is compiled; once per spec).
+
+    Light intensities are scaled in float32, the precision the compiled model stores them in
+    (``float32 array * float``), so the compiled values are those of scaling a compiled model.
+    """
+    for light in spec.lights:
+        light.diffuse = (np.asarray(light.diffuse, dtype=np.float32) * domain.light_scale).tolist()
+        light.specular = (np.asarray(light.specular, dtype=np.float32)
+                          * domain.light_scale).tolist()
+    if spec.lights:
+        spec.lights[0].dir = list(domain.light_dir)
+    hl = spec.visual.headlight
+    hl.diffuse = (np.asarray(hl.diffuse, dtype=np.float32) * domain.light_scale).tolist()
+    hl.ambient = (np.asarray(hl.ambient, dtype=np.float32) * domain.light_scale).tolist()
+    rgba = [*domain.plate_rgb, 1.0]
+    materials = set()
     for name in plate_geoms:
-        gid = model.geom(name).id
-        model.geom_rgba[gid] = rgba
-        if model.geom_matid[gid] >= 0:
-            mats.add(int(model.geom_matid[gid]))
-    for mid in mats:
-        model.mat_rgba[mid] = rgba
+        geom = spec.geom(name)
+        geom.rgba = rgba
+        if geom.material:
+            materials.add(geom.material)
+    for name in sorted(materials):
+        spec.material(name).rgba = rgba

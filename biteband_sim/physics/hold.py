@@ -40,6 +40,19 @@ def weld_solref(mass_kg: float) -> tuple[float, float]:
     """The weld's direct solref (stiffness, damping) for an item of ``mass_kg``."""
     stiffen = max(1.0, WELD_MIN_MASS_KG / mass_kg)
     return (WELD_SOLREF[0] * stiffen, WELD_SOLREF[1] * float(np.sqrt(stiffen)))
+
+
+SKEWER_WELD = "skewer_weld"  # the equality constraint: the flesh holding the tines
+
+
+def add_skewer_weld(spec: mujoco.MjSpec, fork_body: str, food_body: str, mass_kg: float) -> None:
+    """Add the fork-item weld to a scene's spec before it is compiled: inactive until a tine
+    pierces (``WeldHold.engage``), softened for an item of ``mass_kg`` (``weld_solref``)."""
+    spec.add_equality(name=SKEWER_WELD, type=mujoco.mjtEq.mjEQ_WELD,
+                      objtype=mujoco.mjtObj.mjOBJ_BODY, name1=fork_body, name2=food_body,
+                      active=False, solref=list(weld_solref(mass_kg)), solimp=list(WELD_SOLIMP))
+
+
 _EQUALITY = int(mujoco.mjtConstraint.mjCNSTR_EQUALITY)
 
 
@@ -147,4 +160,5 @@ class WeldHold:
         return pos, quat
 
 
-__all__ = ["WELD_MIN_MASS_KG", "WELD_SOLIMP", "WELD_SOLREF", "WeldHold", "weld_solref"]
+__all__ = ["SKEWER_WELD", "WELD_MIN_MASS_KG", "WELD_SOLIMP", "WELD_SOLREF", "WeldHold",
+           "add_skewer_weld", "weld_solref"]

@@ -34,13 +34,13 @@ import mujoco
 import numpy as np
 
 from biteband_sim.foods.base import FoodItem
-from biteband_sim.physics.hold import WeldHold
+from biteband_sim.physics.hold import SKEWER_WELD, WeldHold
 from biteband_sim.physics.hold_kernel import (
     KEEP_ACROSS, KEEP_ALONG, N_OUT, TEARS, TORQUE, TORQUE_CAPS, hold_load)
 from biteband_sim.physics.skewer_kernel import RELEASED, channel_geometry
 from biteband_sim.scene import collision
 from biteband_sim.scene.background import in_dome, in_leaf_frame
-from biteband_sim.scene.compose import SKEWER_WELD, SceneNames
+from biteband_sim.scene.compose import SceneNames
 from biteband_sim.scene.fork import (
     TINE_LENGTH_M,
     TINE_THICKNESS_M,

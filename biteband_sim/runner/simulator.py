@@ -28,13 +28,14 @@ from biteband_sim.foods.base import FoodItem, FoodType
 from biteband_sim.perception.config import PerceptionConfig
 from biteband_sim.perception.context import PerceivedContext
 from biteband_sim.perception.domain import Domain, apply_domain, sample_domain
+from biteband_sim.physics.hold import add_skewer_weld
 from biteband_sim.physics.skewer import SkewerModel
 from biteband_sim.primitives import PrimitiveConfig, SkewerPrimitive, plan_skewer
 from biteband_sim.primitives.outcome import planning_failed_reason
 from biteband_sim.primitives.types import Outcome, Phase, SkewerPlan
 from biteband_sim.runner.observe import SceneObserver
 from biteband_sim.scene.background import check_background, place_item, sample_layout
-from biteband_sim.scene.compose import Scene, build_scene
+from biteband_sim.scene.compose import Scene, build_scene, compose_scene
 from biteband_sim.scene.ft_sensor import ForceTorqueSensor
 from biteband_sim.seed import check_seed
 
@@ -197,10 +198,13 @@ class Simulator:
         item = self.food_type.sample(self._item_rng)
         layout = sample_layout(self.background, self._domain_rng)
         self.item: FoodItem = place_item(item, layout, self._domain_rng)
-        self.scene: Scene = build_scene(self.item, layout)
-        m = self.scene.model
+        composed = compose_scene(self.item, layout)
+        names = composed.names
+        add_skewer_weld(composed.spec, names.fork_body, names.food_body, self.item.mass_kg)
         self.domain: Domain = sample_domain(self._domain_rng, self.config.perception)
-        apply_domain(m, self.domain, self.scene.names.plate_geoms)
+        apply_domain(composed.spec, self.domain, names.plate_geoms)
+        self.scene: Scene = composed.compile()
+        m = self.scene.model
         if self._perceiver is not None:
             self._perceiver.close()
             self._perceiver = None

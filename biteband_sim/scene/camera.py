@@ -39,3 +39,21 @@ def d415_intrinsics(width_px: int = D415_WIDTH_PX, height_px: int = D415_HEIGHT_
     """Intrinsics of a MuJoCo camera with vertical field of view ``fovy_deg`` (square pixels)."""
     fy = 0.5 * height_px / np.tan(0.5 * np.deg2rad(fovy_deg))
     return CameraIntrinsics(width_px, height_px, fy, fy, 0.5 * width_px, 0.5 * height_px)
+
+
+# Camera placement in the fork (sensor) frame, as assets/forque/forque.xml has it (tested): 6 cm
+# off the handle on the fork's back side, 2 cm behind the sensor face, aimed at the fork axis
+# 25 cm ahead (near the tips and the food), its x axis along the tine row.
+CAMERA_POS_IN_FORK_M = (0.0, -0.06, 0.02)
+CAMERA_AIM_IN_FORK_M = (0.0, 0.0, 0.25)
+
+
+def camera_xyaxes() -> tuple[float, ...]:
+    """MJCF ``xyaxes`` of the wrist camera in the fork frame (MuJoCo cameras look along -z)."""
+    pos = np.asarray(CAMERA_POS_IN_FORK_M)
+    look = np.asarray(CAMERA_AIM_IN_FORK_M) - pos
+    look /= np.linalg.norm(look)
+    z_cam = -look
+    x_cam = np.array([1.0, 0.0, 0.0])
+    y_cam = np.cross(z_cam, x_cam)
+    return tuple(np.concatenate([x_cam, y_cam]).tolist())

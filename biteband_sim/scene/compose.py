@@ -1,7 +1,13 @@
-"""Compose the whole scene in code: world + JACO arm + forque + wrist camera + one food item.
+"""Compose the whole scene: the static MJCF of ``assets/`` + dm_control's JACO + one food item.
 
-``build_scene`` returns a compiled ``mujoco.MjModel`` and a ``SceneNames`` record with the
-fully qualified names of everything callers look up; callers never use raw indices.
+Everything goes through one ``mujoco.MjSpec``: ``assets/scene.xml`` (table, mat, plate, lights)
+is loaded, the JACO (``scene/arm.py``) is attached at its ``arm_mount`` body and the forque
+(``assets/forque/forque.xml``: holder, Nano25, fork, wrist camera) at the JACO's wrist site.
+What changes per attempt is added in code: the background (``scene/background.py``), the food
+item and the tine-on-flesh friction. ``compose_scene`` returns the uncompiled spec, so whoever
+assembles a world adds its own parts (the skewer weld, ``physics/hold.py``; the visual domain,
+``perception/domain.py``) before ``SceneSpec.compile``; ``build_scene`` composes and compiles.
+Callers look elements up by the fully qualified names of ``SceneNames``, never by raw index.
 """
 
 from __future__ import annotations
@@ -12,29 +18,36 @@ import mujoco
 import numpy as np
 
 from biteband_sim.foods.base import FoodItem
-from biteband_sim.physics.hold import WELD_SOLIMP, weld_solref
-from biteband_sim.scene import camera as camera_mod
+from biteband_sim.scene import arm as arm_mod
 from biteband_sim.scene import collision
-from biteband_sim.scene.arm import build_arm
+from biteband_sim.scene.assets import FORQUE_XML, SCENE_XML, asset_path
 from biteband_sim.scene.background import BackgroundLayout, add_background
-from biteband_sim.scene.environment import build_environment
-from biteband_sim.scene.fork import TOOL_Z_M, build_fork
+from biteband_sim.scene.environment import (PLATE_BODY, PLATE_CENTRE_XY_M, PLATE_GEOMS,
+                                            PLATE_SURFACE_Z_M, SUPPORT_GEOMS)
+from biteband_sim.scene.fork import TINE_GEOMS, TOOL_Z_M
 
-PHYSICS_TIMESTEP_S = 0.002  # 500 Hz
+PHYSICS_TIMESTEP_S = 0.002  # 500 Hz, as assets/scene.xml's <option timestep> (tested)
 # MuJoCo's default torsional and rolling friction lengths for items that do not roll [m].
 FOOD_TORSIONAL_FRICTION_M = 0.005
 FOOD_ROLLING_FRICTION_M = 0.0001
 FOOD_BODY = "food"
-SKEWER_WELD = "skewer_weld"  # equality constraint: the flesh holding the tines
+FOOD_JOINT = "food_free"
 # Friction coefficient of a tine tip on flesh it indents [-]: high enough that the tip does not
 # slide over the surface (an indenting tip is interlocked with its dimple); the flesh's friction
 # on the steel of an inserted shank is the food's ``friction_steel`` (physics/skewer.py).
 TIP_INDENT_FRICTION = 1.0
-FOOD_JOINT = "food_free"
-# Camera placement in the fork (sensor) frame: 6 cm off the handle on the fork's back side,
-# 2 cm behind the sensor face, aimed at the fork axis 25 cm ahead (near the tips and the food).
-CAMERA_POS_IN_FORK_M = (0.0, -0.06, 0.02)
-CAMERA_AIM_IN_FORK_M = (0.0, 0.0, 0.25)
+# Prefixes the parts are attached with: the compiled names are "jaco/..." and "jaco/forque/...".
+ARM_PREFIX = "jaco/"
+FORQUE_PREFIX = "forque/"
+ARM_MOUNT_BODY = "arm_mount"
+FORQUE_ROOT_BODY = "forque"  # assets/scene.xml: where the arm's base goes
+FORK_BODY = "fork"
+SENSOR_BODY = "ft_mount"
+FT_SITE = "ft"
+TOOL_SITE = "tool"
+FORCE_SENSOR = "ft_force"
+TORQUE_SENSOR = "ft_torque"
+CAMERA = "wrist_rgbd"
 # Joint posture the arm starts from and the IK's posture task pulls towards: wrist above the
 # plate centre 0.2 m above the table, fork pointing down, tine row along world y (solved
 # with mink from random restarts; elbow up).
@@ -73,16 +86,24 @@ class Scene:
     plate_centre_xy_m: tuple[float, float]
     home_qpos_rad: np.ndarray  # (6,)
     background: BackgroundLayout = BackgroundLayout("isolated")
+    spec: mujoco.MjSpec | None = None  # what ``model`` was compiled from (to write its XML)
 
 
-def _camera_xyaxes() -> tuple[float, ...]:
-    pos = np.asarray(CAMERA_POS_IN_FORK_M)
-    look = np.asarray(CAMERA_AIM_IN_FORK_M) - pos
-    look /= np.linalg.norm(look)
-    z_cam = -look  # MuJoCo cameras look along their -z
-    x_cam = np.array([1.0, 0.0, 0.0])
-    y_cam = np.cross(z_cam, x_cam)
-    return tuple(np.concatenate([x_cam, y_cam]))
+@dataclass(frozen=True)
+class SceneSpec:
+    """A composed, not yet compiled scene: its own ``MjSpec`` copy, free to edit before
+    ``compile`` (the skewer weld, the visual domain)."""
+
+    spec: mujoco.MjSpec
+    names: SceneNames
+    item: FoodItem | None
+    background: BackgroundLayout
+
+    def compile(self) -> Scene:
+        """Compile the spec into the ``Scene`` the simulator runs."""
+        return Scene(self.spec.compile(), self.names, self.item, PLATE_SURFACE_Z_M,
+                     PLATE_CENTRE_XY_M, np.asarray(HOME_QPOS_RAD, dtype=float), self.background,
+                     self.spec)
 
 
 def _add_food(spec: mujoco.MjSpec, item: FoodItem, plate_surface_z_m: float,
@@ -118,106 +139,103 @@ def _add_food(spec: mujoco.MjSpec, item: FoodItem, plate_surface_z_m: float,
     if item.visual is not None:
         spec.add_mesh(name="food_visual", uservert=item.visual.vertices_m.ravel().tolist(),
                       userface=item.visual.faces.ravel().tolist())
-        # Render-only: no collision, no mass (the parts carry the item's inertia).
-        body.add_geom(name="food_visual", type=mujoco.mjtGeom.mjGEOM_MESH,
-                      meshname="food_visual", rgba=list(item.rgba), contype=0, conaffinity=0,
-                      group=1, density=0.0, mass=0.0)
+        # Render-only (assets/scene.xml's "visual" class): no collision, no mass (the parts
+        # carry the item's inertia).
+        body.add_geom(default=spec.find_default("visual"), name="food_visual",
+                      type=mujoco.mjtGeom.mjGEOM_MESH, meshname="food_visual",
+                      rgba=list(item.rgba))
     return names
 
 
-@dataclass(frozen=True)
-class _Base:
-    """The scene without food, parsed once per process (composing it in dm_control's MJCF
-    takes ~0.1 s; copying the parsed spec and adding an item takes a few ms)."""
-
-    spec: mujoco.MjSpec
-    names: SceneNames
-    plate_surface_z_m: float
-    plate_centre_xy_m: tuple[float, float]
+def _set_tine_friction(spec: mujoco.MjSpec, names: SceneNames) -> None:
+    """Tine-item contacts (before a puncture) do not slide: a tip pressing the flesh sits in the
+    dimple it indents, so it drags the surface along with its motion (tines and item have equal
+    priority, and MuJoCo takes the larger friction of the two)."""
+    for tine in names.tine_geoms:
+        for geom in tine:
+            spec.geom(geom).friction = [TIP_INDENT_FRICTION, 0.005, 0.0001]
 
 
-_BASE: list[_Base] = []
+def _assemble() -> mujoco.MjSpec:
+    """assets/scene.xml with the JACO at its arm mount and the forque at the JACO's wrist."""
+    spec = mujoco.MjSpec.from_file(str(asset_path(SCENE_XML)))
+    arm = arm_mod.arm_spec()
+    forque = mujoco.MjSpec.from_file(str(asset_path(FORQUE_XML)))
+    # The forque's root body takes the wrist site's pose as its own (not as the pose of an
+    # attachment frame): the compiled body then keeps the site's orientation as its inertial
+    # frame too, exactly as the scene has always been compiled.
+    wrist = arm.site(arm_mod.WRIST_SITE)
+    arm.attach(forque, prefix=FORQUE_PREFIX, frame=arm.body(arm_mod.WRIST_BODY).add_frame())
+    root = arm.body(FORQUE_PREFIX + FORQUE_ROOT_BODY)
+    root.pos, root.quat = wrist.pos, wrist.quat
+    spec.attach(arm, prefix=ARM_PREFIX, frame=spec.body(ARM_MOUNT_BODY).add_frame())
+    # dm_control's Kinova model disables MuJoCo's native convex collision (GJK/EPA) in favour
+    # of libccd's MPR (its common.xml); the scene's <option> is the one compiled, and it keeps
+    # MuJoCo's default, GJK/EPA. MPR returns *a* penetration, not the smallest: a thin leaf part
+    # landing on the plate was given a 36 mm deep, nearly horizontal contact and thrown off at
+    # 60 m/s (docs/physics.md, "Known limits").
+    spec.option.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_NATIVECCD)
+    return spec
 
 
-def _base() -> _Base:
+def _scene_names() -> SceneNames:
+    f = ARM_PREFIX + FORQUE_PREFIX
+    return SceneNames(
+        arm_joints=tuple(ARM_PREFIX + j for j in arm_mod.JOINT_NAMES),
+        arm_actuators=tuple(ARM_PREFIX + arm_mod.actuator_name(j) for j in arm_mod.JOINT_NAMES),
+        fork_body=f + FORK_BODY,
+        ft_site=f + FT_SITE,
+        tool_site=f + TOOL_SITE,
+        force_sensor=f + FORCE_SENSOR,
+        torque_sensor=f + TORQUE_SENSOR,
+        tine_geoms=tuple(tuple(f + g for g in tine) for tine in TINE_GEOMS),
+        camera=f + CAMERA,
+        food_body="",
+        food_joint="",
+        food_geoms=(),
+        plate_body=PLATE_BODY,
+        support_geoms=SUPPORT_GEOMS,
+        plate_geoms=PLATE_GEOMS,
+    )
+
+
+_BASE: list[mujoco.MjSpec] = []
+
+
+def _base() -> mujoco.MjSpec:
+    """The scene without food, assembled once per process (copying it takes a few ms)."""
     if not _BASE:
-        env = build_environment()
-        root = env.mjcf_root
-        root.option.timestep = PHYSICS_TIMESTEP_S
-        root.option.integrator = "implicitfast"
-        root.option.cone = "pyramidal"
-        root.option.impratio = 10
-        arm = build_arm()
-        fork = build_fork()
-        fork.mjcf_root.find("body", fork.sensor_body).add(
-            "camera", name="wrist_rgbd", pos=CAMERA_POS_IN_FORK_M, xyaxes=_camera_xyaxes(),
-            fovy=camera_mod.D415_FOVY_DEG)
-        arm.mjcf_root.find("site", arm.wrist_site_name).attach(fork.mjcf_root)
-        # The JACO's zero posture reaches along its base's -x; turn the base to face the plate.
-        root.worldbody.attach(arm.mjcf_root).euler = (0.0, 0.0, np.pi)
-        spec = mujoco.MjSpec.from_string(root.to_xml_string(), assets=root.get_assets())
-        # dm_control's Kinova model disables MuJoCo's native convex collision (GJK/EPA) in
-        # favour of libccd's MPR, and attaching the arm carries that flag into the scene. MPR
-        # returns *a* penetration, not the smallest: a thin leaf part landing on the plate was
-        # given a 36 mm deep, nearly horizontal contact and thrown off at 60 m/s. GJK/EPA gives
-        # the minimal penetration (docs/physics.md, "Known limits").
-        spec.option.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_NATIVECCD)
-        a, f = f"{arm.mjcf_root.model}/", f"{arm.mjcf_root.model}/{fork.mjcf_root.model}/"
-        names = SceneNames(
-            arm_joints=tuple(a + j for j in arm.joint_names),
-            arm_actuators=tuple(a + n for n in arm.actuator_names),
-            fork_body=f + fork.fork_body,
-            ft_site=f + fork.ft_site,
-            tool_site=f + fork.tool_site,
-            force_sensor=f + fork.force_sensor,
-            torque_sensor=f + fork.torque_sensor,
-            tine_geoms=tuple(tuple(f + g for g in tine) for tine in fork.tine_geoms),
-            camera=f + "wrist_rgbd",
-            food_body="",
-            food_joint="",
-            food_geoms=(),
-            plate_body=env.plate_body,
-            support_geoms=env.support_geoms,
-            plate_geoms=env.plate_geoms,
-        )
-        _BASE.append(_Base(spec, names, env.plate_surface_z_m, env.plate_centre_xy_m))
+        _BASE.append(_assemble())
     return _BASE[0]
 
 
-def build_scene(item: FoodItem | None, background: BackgroundLayout | None = None) -> Scene:
-    """Compile the full scene around ``item`` (None: no food, e.g. for arm-only tests).
+def compose_scene(item: FoodItem | None, background: BackgroundLayout | None = None
+                  ) -> SceneSpec:
+    """A fresh spec of the full scene around ``item`` (None: no food, e.g. for the IK).
 
     ``background`` adds its static geoms (lettuce leaves) as support geoms; None: isolated.
     The item is placed where ``item.pos_m`` says (see ``scene.background.place_item``).
     """
-    base = _base()
-    spec = base.spec.copy()
-    names = base.names
+    spec = _base().copy()
+    names = _scene_names()
     background = background or BackgroundLayout("isolated")
-    extra_supports = add_background(spec, background, base.plate_surface_z_m,
-                                    base.plate_centre_xy_m)
+    extra_supports = add_background(spec, background, PLATE_SURFACE_Z_M, PLATE_CENTRE_XY_M)
     if extra_supports:
         names = replace(names, support_geoms=names.support_geoms + extra_supports,
                         soft_support_geoms=extra_supports)
     if item is not None:
-        food_geoms = _add_food(spec, item, base.plate_surface_z_m, base.plate_centre_xy_m)
+        food_geoms = _add_food(spec, item, PLATE_SURFACE_Z_M, PLATE_CENTRE_XY_M)
         names = replace(names, food_body=FOOD_BODY, food_joint=FOOD_JOINT,
                         food_geoms=tuple(food_geoms))
-        # The flesh's hold on inserted tines (physics/hold.py): off until a tine pierces.
-        spec.add_equality(name=SKEWER_WELD, type=mujoco.mjtEq.mjEQ_WELD,
-                          objtype=mujoco.mjtObj.mjOBJ_BODY, name1=names.fork_body,
-                          name2=FOOD_BODY, active=False, solref=list(weld_solref(item.mass_kg)),
-                          solimp=list(WELD_SOLIMP))
-    model = spec.compile()
-    if item is not None:
-        # Tine-item contacts (before a puncture) do not slide: a tip pressing the flesh sits in
-        # the dimple it indents, so it drags the surface along with its motion (tines and item
-        # have equal priority, and MuJoCo takes the larger friction of the two).
-        for tine in names.tine_geoms:
-            for geom in tine:
-                model.geom_friction[model.geom(geom).id] = (TIP_INDENT_FRICTION, 0.005, 0.0001)
-    return Scene(model, names, item, base.plate_surface_z_m, base.plate_centre_xy_m,
-                 np.asarray(HOME_QPOS_RAD, dtype=float), background)
+        _set_tine_friction(spec, names)
+    return SceneSpec(spec, names, item, background)
 
 
-__all__ = ["PHYSICS_TIMESTEP_S", "Scene", "SceneNames", "TOOL_Z_M", "build_scene"]
+def build_scene(item: FoodItem | None, background: BackgroundLayout | None = None) -> Scene:
+    """``compose_scene`` compiled as it is: no skewer weld, the default visual domain (the
+    simulator adds both, ``runner/simulator.py``)."""
+    return compose_scene(item, background).compile()
+
+
+__all__ = ["PHYSICS_TIMESTEP_S", "Scene", "SceneNames", "SceneSpec", "TIP_INDENT_FRICTION",
+           "TOOL_Z_M", "build_scene", "compose_scene"]

@@ -143,3 +143,19 @@ def test_a_light_item_gives_no_more_under_a_push_than_a_one_gram_one():
     assert one_gram > 0.0
     assert leaf_plain > 1.7 * one_gram
     assert leaf == pytest.approx(one_gram, rel=0.05)
+
+
+def test_the_skewer_weld_goes_into_the_spec_and_is_off_until_a_tine_pierces():
+    from biteband_sim.foods import get_food
+    from biteband_sim.physics.hold import SKEWER_WELD, add_skewer_weld
+    from biteband_sim.scene.compose import compose_scene
+
+    item = get_food("apple").sample(np.random.default_rng(0))
+    composed = compose_scene(item)
+    names = composed.names
+    add_skewer_weld(composed.spec, names.fork_body, names.food_body, item.mass_kg)
+    model = composed.compile().model
+    eq = model.equality(SKEWER_WELD)
+    assert not model.eq_active0[eq.id]
+    assert model.eq_type[eq.id] == mujoco.mjtEq.mjEQ_WELD
+    assert tuple(model.eq_solref[eq.id]) == weld_solref(item.mass_kg)

@@ -102,5 +102,6 @@ def test_a_negative_seed_is_refused_before_a_world_is_built(monkeypatch):
         raise AssertionError("a scene was built")
 
     monkeypatch.setattr("biteband_sim.runner.simulator.build_scene", tripwire)
+    monkeypatch.setattr("biteband_sim.runner.simulator.compose_scene", tripwire)
     with pytest.raises(ConfigError, match="^seed must be an integer >= 0, got -1$"):
         Simulator("apple", -1)

@@ -95,13 +95,14 @@ def test_tine_tips_do_not_slide_over_the_flesh_they_indent():
                 TIP_INDENT_FRICTION)
 
 
-def test_the_skewer_weld_is_in_the_model_and_off_until_a_tine_pierces():
-    from biteband_sim.scene.compose import SKEWER_WELD
+def test_the_scene_layer_imports_nothing_from_physics():
+    import subprocess
+    import sys
 
-    scene = build_scene(get_food("apple").sample(np.random.default_rng(0)))
-    eq = scene.model.equality(SKEWER_WELD)
-    assert not scene.model.eq_active0[eq.id]
-    assert scene.model.eq_type[eq.id] == mujoco.mjtEq.mjEQ_WELD
+    code = ("import sys, biteband_sim.scene.compose, biteband_sim.scene.cli; "
+            "bad = [m for m in sys.modules if m.startswith(('biteband_sim.physics', "
+            "'biteband_sim.runner', 'dm_control.mjcf'))]; print(bad); assert not bad")
+    subprocess.run([sys.executable, "-c", code], check=True)
 
 
 @pytest.mark.parametrize("food,off_centre", [("pineapple", 0.0), ("carrot", 0.0),
