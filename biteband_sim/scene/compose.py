@@ -39,10 +39,9 @@ TIP_INDENT_FRICTION = 1.0
 # Prefixes the parts are attached with: the compiled names are "jaco/..." and "jaco/forque/...".
 ARM_PREFIX = "jaco/"
 FORQUE_PREFIX = "forque/"
-ARM_MOUNT_BODY = "arm_mount"
-FORQUE_ROOT_BODY = "forque"  # assets/scene.xml: where the arm's base goes
+ARM_MOUNT_BODY = "arm_mount"  # assets/scene.xml: where the arm's base goes
+FORQUE_ROOT_BODY = "forque"  # assets/forque/forque.xml: the body attached at the wrist
 FORK_BODY = "fork"
-SENSOR_BODY = "ft_mount"
 FT_SITE = "ft"
 TOOL_SITE = "tool"
 FORCE_SENSOR = "ft_force"
@@ -171,7 +170,7 @@ def _assemble() -> mujoco.MjSpec:
     spec.attach(arm, prefix=ARM_PREFIX, frame=spec.body(ARM_MOUNT_BODY).add_frame())
     # dm_control's Kinova model disables MuJoCo's native convex collision (GJK/EPA) in favour
     # of libccd's MPR (its common.xml); the scene's <option> is the one compiled, and it keeps
-    # MuJoCo's default, GJK/EPA. MPR returns *a* penetration, not the smallest: a thin leaf part
+    # MuJoCo's default, GJK/EPA (cleared here all the same, should the XML ever set it). MPR returns *a* penetration, not the smallest: a thin leaf part
     # landing on the plate was given a 36 mm deep, nearly horizontal contact and thrown off at
     # 60 m/s (docs/physics.md, "Known limits").
     spec.option.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_NATIVECCD)
