@@ -2,12 +2,14 @@
 as one MJCF file for MuJoCo's viewer (``python -m mujoco.viewer --mjcf OUT.xml``).
 
 ``register(subparsers)`` adds the subcommand; its handler is ``args.func(args) -> exit status``.
-The world written is the one ``biteband attempt`` with the same food, seed and background starts
-from (arm, fork, item, background, visual domain, the inactive skewer weld), before it settles.
-The arm's mesh files are copied into ``OUT_meshes/`` beside the XML (the item's meshes are inline),
-so the two travel together. MuJoCo's XML writer prints 6 significant digits: the file is a
-faithful picture of the scene, not a bit-exact copy of the simulated model (that is compiled from
-the spec in memory).
+The scene written holds the arm, the fork, the item and the background that ``biteband attempt``
+with the same food, seed and background starts from (drawn from the same seed streams as the
+simulator's first world, ``world_item``), in the nominal lighting of ``assets/scene.xml``: the
+per-world lighting and plate tint (perception) and the skewer weld (physics) are added by the
+simulator, above this layer. The arm's mesh files are copied into ``OUT_meshes/`` beside the XML
+(the item's meshes are inline), so the two travel together. MuJoCo's XML writer prints 6
+significant digits: the file is a faithful picture of the scene, not a bit-exact copy of the
+simulated model (which is compiled from the spec in memory).
 """
 
 from __future__ import annotations
@@ -18,14 +20,19 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from biteband_sim.atomic import atomic_write
 from biteband_sim.errors import BitebandError, OutputPathError
 from biteband_sim.foods import FOOD_NAMES, get_food
-from biteband_sim.scene.background import BACKGROUNDS, check_background
+from biteband_sim.scene.background import (BACKGROUNDS, BackgroundLayout, check_background,
+                                           place_item, sample_layout)
 from biteband_sim.seed import check_seed
 
 if TYPE_CHECKING:
     import mujoco
+
+    from biteband_sim.foods.base import FoodItem, FoodType
 
 PROG = "biteband"
 EXIT_OK = 0
@@ -53,7 +60,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p.add_argument("--background", default="isolated", metavar="NAME",
                    help=f"what surrounds the item: {', '.join(BACKGROUNDS)} (default %(default)s)")
     p.add_argument("--seed", type=int, default=0,
-                   help="seed of the item, background and lighting draws (default %(default)s)")
+                   help="seed of the item and background draws, as in `biteband attempt` "
+                        "(default %(default)s)")
     p.set_defaults(func=run)
 
 
@@ -66,6 +74,20 @@ def _check_xml_path(path: Path) -> Path:
     if not parent.is_dir():
         raise OutputPathError(f"cannot write {path}: folder {parent} does not exist")
     return path
+
+
+def world_item(food: FoodType, seed: int, background: str) -> tuple[FoodItem, BackgroundLayout]:
+    """The item and background layout of the simulator's first world for ``seed``: the same
+    draws from the same child streams of ``SeedSequence(seed)`` as ``runner.Simulator`` (the
+    item stream is the first of four children, the background's the first child of the fourth;
+    ``tests/scene/test_cli.py`` checks it against the simulator)."""
+    item_seq, _noise, _aim, perception_seq = np.random.SeedSequence(seed).spawn(4)
+    domain_seq, _sensor = perception_seq.spawn(2)
+    item_rng = np.random.default_rng(item_seq)
+    domain_rng = np.random.default_rng(domain_seq)
+    item = food.sample(item_rng)
+    layout = sample_layout(background, domain_rng)
+    return place_item(item, layout, domain_rng), layout
 
 
 def write_scene_xml(spec: mujoco.MjSpec, model: mujoco.MjModel, path: Path) -> list[Path]:
@@ -108,13 +130,11 @@ def run(args: argparse.Namespace) -> int:
         background = check_background(args.background)
         seed = check_seed(args.seed)
         path = _check_xml_path(args.xml)
-        # The same world ``attempt`` builds: the simulator composes, adds its weld and domain.
-        from biteband_sim.runner.simulator import AttemptConfig, Simulator  # mujoco: only now
+        from biteband_sim.scene.compose import compose_scene  # mujoco: only now
 
-        sim = Simulator(food, seed, AttemptConfig(settle_s=0.0), background=background)
-        scene = sim.scene
-        assert scene.spec is not None
-        write_scene_xml(scene.spec, scene.model, path)
+        item, layout = world_item(food, seed, background)
+        composed = compose_scene(item, layout)
+        write_scene_xml(composed.spec, composed.compile().model, path)
     except BitebandError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
@@ -125,4 +145,4 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-__all__ = ["register", "run", "write_scene_xml"]
+__all__ = ["register", "run", "world_item", "write_scene_xml"]

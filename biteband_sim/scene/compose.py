@@ -85,7 +85,6 @@ class Scene:
     plate_centre_xy_m: tuple[float, float]
     home_qpos_rad: np.ndarray  # (6,)
     background: BackgroundLayout = BackgroundLayout("isolated")
-    spec: mujoco.MjSpec | None = None  # what ``model`` was compiled from (to write its XML)
 
 
 @dataclass(frozen=True)
@@ -101,8 +100,7 @@ class SceneSpec:
     def compile(self) -> Scene:
         """Compile the spec into the ``Scene`` the simulator runs."""
         return Scene(self.spec.compile(), self.names, self.item, PLATE_SURFACE_Z_M,
-                     PLATE_CENTRE_XY_M, np.asarray(HOME_QPOS_RAD, dtype=float), self.background,
-                     self.spec)
+                     PLATE_CENTRE_XY_M, np.asarray(HOME_QPOS_RAD, dtype=float), self.background)
 
 
 def _add_food(spec: mujoco.MjSpec, item: FoodItem, plate_surface_z_m: float,

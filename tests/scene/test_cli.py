@@ -1,6 +1,7 @@
 """``biteband scene``: the assembled scene as one MJCF file that recompiles on its own."""
 
 import mujoco
+import numpy as np
 import pytest
 
 from biteband_sim.cli import main
@@ -22,7 +23,7 @@ def test_the_scene_command_writes_an_xml_that_recompiles_and_steps_without_warni
     names = {model.body(i).name for i in range(model.nbody)}
     assert {"food", "jaco/b_6", "jaco/forque/fork", "plate"} <= names
     assert any(model.geom(i).name.startswith("lettuce_leaf") for i in range(model.ngeom))
-    assert model.neq == 1 and not model.eq_active0[0]  # the skewer weld, off
+    assert model.neq == 0  # the skewer weld is the simulator's (physics), not the scene's
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temp file left
 
 
@@ -45,3 +46,16 @@ def test_an_output_in_a_missing_folder_or_without_xml_suffix_is_refused(tmp_path
     assert "does not exist" in capsys.readouterr().err
     assert main(["scene", "--xml", str(tmp_path / "w.txt"), "--food", "apple"]) == 2
     assert "must name a .xml file" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("food,background,seed", [("apple", "lettuce", 2), ("carrot", "wall", 1)])
+def test_the_written_item_is_the_one_the_simulator_starts_from(food, background, seed):
+    from biteband_sim.foods import get_food
+    from biteband_sim.runner.simulator import AttemptConfig, Simulator
+    from biteband_sim.scene.cli import world_item
+
+    item, layout = world_item(get_food(food), seed, background)
+    sim = Simulator(food, seed, AttemptConfig(settle_s=0.0), background=background)
+    assert layout == sim.scene.background
+    assert np.array_equal(item.pos_m, sim.item.pos_m) and item.yaw_rad == sim.item.yaw_rad
+    assert item.mass_kg == sim.item.mass_kg

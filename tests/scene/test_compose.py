@@ -95,13 +95,29 @@ def test_tine_tips_do_not_slide_over_the_flesh_they_indent():
                 TIP_INDENT_FRICTION)
 
 
-def test_the_scene_layer_imports_nothing_from_physics():
+def test_the_scene_layer_imports_no_higher_layer_and_no_pymjcf():
+    import ast
     import subprocess
     import sys
+    from pathlib import Path
 
+    import biteband_sim.scene
+
+    higher = ("biteband_sim.physics", "biteband_sim.perception", "biteband_sim.runner",
+              "biteband_sim.evaluation", "biteband_sim.dataset", "biteband_sim.features",
+              "biteband_sim.online", "biteband_sim.cli", "dm_control")
+    for path in Path(biteband_sim.scene.__path__[0]).glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):  # also imports inside functions
+            if isinstance(node, ast.ImportFrom):
+                names = [node.module or ""]
+            elif isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            else:
+                continue
+            assert not [n for n in names if n.startswith(higher)], (path.name, names)
     code = ("import sys, biteband_sim.scene.compose, biteband_sim.scene.cli; "
             "bad = [m for m in sys.modules if m.startswith(('biteband_sim.physics', "
-            "'biteband_sim.runner', 'dm_control.mjcf'))]; print(bad); assert not bad")
+            "'biteband_sim.runner', 'dm_control'))]; print(bad); assert not bad")
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
