@@ -6,7 +6,7 @@
      its z axis points along the tines from handle to tips, x along the row of tines. The site "tool"
      sits at the centre of the four tine tips with the same orientation. Lengths in metres, masses in
      kilograms. Sources of every dimension: README.md here. The forque is attached at the JACO's
-     "wristsite" in code (biteband_sim/scene/compose.py); opened alone it hangs in an empty world.
+     "wristsite" in code (biteband_sim/scene/compose.py); opened alone it stands in an empty world, tines up.
      Licence: BSD-3-Clause (LICENSE at the repository root). -->
 <mujoco model="forque">
   <compiler angle="radian"/>
