@@ -12,6 +12,8 @@ atomic write). The hash does not depend on where the package lives, on file time
 file system's listing order, so the same source tree gives the same hash on any machine. Any
 edit of any module (or of a shipped data file) changes it, comments included.
 
+The scene's MJCF assets count as source too, wherever they live (``checkout_asset_files``).
+
 Run folders record it (``online/run_folder.py``) so that resuming a run with other code is
 caught. Computed once per process (about 150 small files).
 """
@@ -29,6 +31,11 @@ PACKAGE_NAME = "biteband-sim"
 PACKAGE_ROOT = Path(__file__).resolve().parent
 _SKIPPED_DIRS = frozenset({"__pycache__"})
 _SKIPPED_SUFFIXES = frozenset({".pyc", ".pyo"})
+# The static scene's MJCF: inside the package in a wheel (``biteband_sim/assets``, covered by the
+# package walk), beside it in a checkout or an editable install (the repository's ``assets/``),
+# hashed under the same relative name and with the same file patterns that setup.py ships.
+ASSETS_DIR = "assets"
+ASSET_PATTERNS = ("*.xml", "*.md", "*.png")
 SHORT_HASH_CHARS = 12  # hex digits shown in messages (48 bits: collisions are not a concern)
 
 
@@ -88,15 +95,28 @@ def source_files(root: Path = PACKAGE_ROOT) -> list[Path]:
     return sorted(files, key=lambda p: p.relative_to(root).as_posix())
 
 
+def checkout_asset_files(root: Path = PACKAGE_ROOT) -> dict[str, Path]:
+    """The repository's scene assets beside a package ``root`` that carries none (a checkout
+    or an editable install), keyed by the path a wheel gives them inside the package; empty
+    for a wheel (its ``assets/`` is part of the package walk) or without the folder."""
+    outside = root.parent / ASSETS_DIR
+    if (root / ASSETS_DIR).is_dir() or not outside.is_dir():
+        return {}
+    return {f"{ASSETS_DIR}/{p.relative_to(outside).as_posix()}": p
+            for pattern in ASSET_PATTERNS for p in outside.rglob(pattern) if p.is_file()}
+
+
 def source_sha256(root: Path = PACKAGE_ROOT) -> tuple[str, int]:
-    """(sha256 hex digest, number of files) of the tree at ``root``; see the module docstring."""
+    """(sha256 hex digest, number of files) of the tree at ``root`` and of the scene assets
+    beside it (``checkout_asset_files``); see the module docstring."""
+    entries = {p.relative_to(root).as_posix(): p for p in source_files(root)}
+    entries.update(checkout_asset_files(root))
     digest = hashlib.sha256()
-    files = source_files(root)
-    for path in files:
-        digest.update(path.relative_to(root).as_posix().encode())
+    for rel in sorted(entries):
+        digest.update(rel.encode())
         digest.update(b"\0")
-        digest.update(hashlib.sha256(path.read_bytes()).digest())
-    return digest.hexdigest(), len(files)
+        digest.update(hashlib.sha256(entries[rel].read_bytes()).digest())
+    return digest.hexdigest(), len(entries)
 
 
 @functools.cache

@@ -5,7 +5,8 @@ from __future__ import annotations
 import shutil
 
 import biteband_sim
-from biteband_sim.code_version import PACKAGE_ROOT, code_identity, source_files, source_sha256
+from biteband_sim.code_version import (PACKAGE_ROOT, checkout_asset_files, code_identity,
+                                       source_files, source_sha256)
 
 
 def _tree(tmp_path):
@@ -20,7 +21,7 @@ def _tree(tmp_path):
 def test_the_identity_is_this_packages_version_and_is_computed_once():
     ident = code_identity()
     assert ident.package_version == biteband_sim.__version__
-    assert len(ident.source_sha256) == 64 and ident.files == len(source_files())
+    assert len(ident.source_sha256) == 64 and ident.files == len(source_files()) + len(checkout_asset_files())
     assert code_identity() is ident
     assert ident.label() == f"biteband-sim {ident.package_version} (source {ident.source_sha256[:12]})"
 
@@ -56,3 +57,20 @@ def test_any_edit_rename_or_new_file_changes_the_hash_but_caches_and_temp_files_
     assert source_sha256(root)[0] == edited
     (root / "new.json").write_text("{}")
     assert source_sha256(root)[0] != edited
+
+
+def test_the_scene_assets_beside_a_checkout_count_as_source_under_their_wheel_names(tmp_path):
+    root = _tree(tmp_path)
+    assets = tmp_path / "assets" / "forque"
+    assets.mkdir(parents=True)
+    (assets / "forque.xml").write_text("<mujoco/>")
+    (assets.parent / "scene.xml").write_text("<mujoco/>")
+    checkout, n = source_sha256(root)
+    assert n == 5 and set(checkout_asset_files(root)) == {"assets/scene.xml", "assets/forque/forque.xml"}
+    (assets / "forque.xml").write_text("<mujoco model='edited'/>")
+    assert source_sha256(root)[0] != checkout
+    (assets / "forque.xml").write_text("<mujoco/>")
+    wheel = tmp_path / "wheel" / "pkg"  # a wheel carries the same files inside the package
+    shutil.copytree(root, wheel)
+    shutil.copytree(tmp_path / "assets", wheel / "assets")
+    assert checkout_asset_files(wheel) == {} and source_sha256(wheel) == (checkout, 5)
