@@ -1,0 +1,23 @@
+"""One persistent simulated world and the attempts made in it: ``Simulator`` composes the scene,
+perceives, plans, checks reach, runs the primitive's control loop and builds the record.
+
+The names below are the public surface; they are imported on first use (PEP 562), so importing
+one light module of this package (e.g. for the CLI's names) does not pull in mujoco.
+"""
+
+from __future__ import annotations
+
+from biteband_sim._lazy import lazy_exports
+
+_EXPORTS: dict[str, str] = {
+    "AttemptConfig": "biteband_sim.runner.simulator",
+    "AttemptRecord": "biteband_sim.runner.simulator",
+    "Recorder": "biteband_sim.runner.simulator",
+    "Simulator": "biteband_sim.runner.simulator",
+    "ControlLoop": "biteband_sim.runner.control_loop",
+    "SceneObserver": "biteband_sim.runner.observe",
+    "check_reachable": "biteband_sim.runner.reach",
+}
+
+__all__ = sorted(_EXPORTS)
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
