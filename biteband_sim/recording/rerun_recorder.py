@@ -179,7 +179,12 @@ class AttemptRecorder:
         self._camera_fovy_deg = None if camera is None else float(model.cam_fovy[self._camera_id])
 
         self._init_buffers(len(body_names))
+        self._open_stream(application_id, model, body_names, geom_groups)
 
+    def _open_stream(self, application_id: str, model: mujoco.MjModel, body_names: Sequence[str],
+                     geom_groups: Collection[int]) -> None:
+        """Start the stream into a temporary file beside the target, send the blueprint and the
+        static geometry; on any failure nothing is left behind."""
         rec = rr.RecordingStream(application_id)
         if not rec.is_enabled():
             raise OutputPathError(
