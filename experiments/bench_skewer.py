@@ -27,10 +27,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_attempt import BenchConfig, _write_json_atomic, measure  # noqa: E402
 
 from biteband_sim.actions import ACTIONS, N_ACTIONS  # noqa: E402
-from biteband_sim.foods import FOOD_NAMES, get_food  # noqa: E402
-from biteband_sim.evaluation.parallel import map_trials  # noqa: E402
 from biteband_sim.evaluation.trials import TrialSpec, run_trial  # noqa: E402
+from biteband_sim.foods import FOOD_NAMES, get_food  # noqa: E402
 from biteband_sim.seed import seed_arg  # noqa: E402
+from biteband_sim.worker_pool import map_trials  # noqa: E402
 
 FULL_TABLE_ATTEMPTS = len(FOOD_NAMES) * N_ACTIONS * 30
 GOAL_FULL_TABLE_S = 600.0

@@ -25,11 +25,11 @@ from pathlib import Path
 
 from biteband_sim.actions import ACTIONS, parse_action
 from biteband_sim.errors import ConfigError, InvalidChoice
-from biteband_sim.evaluation.parallel import map_trials
 from biteband_sim.evaluation.pre_puncture import probe_trial, summarize
 from biteband_sim.evaluation.trials import TrialSpec
 from biteband_sim.foods import FOOD_NAMES
 from biteband_sim.seed import seed_arg
+from biteband_sim.worker_pool import map_trials
 
 
 def _fmt(x: object, spec: str) -> str:

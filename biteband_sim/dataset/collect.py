@@ -4,7 +4,7 @@ The directory's manifest fixes the collection (seed, AttemptConfig, ``--all-acti
 arguments only say which units should exist: ``6 * attempts_per_action`` per (food,
 background). Units already committed are skipped, so re-running the same command resumes an
 interrupted collection, and a larger ``attempts_per_action`` or more foods / backgrounds append
-only the new units. Chunks run in worker processes (``evaluation.parallel.map_trials``); each
+only the new units. Chunks run in worker processes (``biteband_sim.worker_pool.map_trials``); each
 commits itself (crops, then Parquet) the moment its units are done.
 """
 
@@ -193,7 +193,7 @@ def collect(root: str | Path, config: CollectConfig, attempt_config: Any = None,
     Raises:
         OutputPathError, DatasetError: see ``check_output_dir``; another collect holds the lock.
     """
-    from biteband_sim.evaluation.parallel import map_trials
+    from biteband_sim.worker_pool import map_trials
     from biteband_sim.runner.simulator import AttemptConfig
 
     out = Path(root)

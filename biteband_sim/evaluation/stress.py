@@ -17,13 +17,13 @@ import numpy as np
 
 from biteband_sim.actions import ACTIONS, N_ACTIONS
 from biteband_sim.errors import ConfigError
-from biteband_sim.evaluation.parallel import map_trials
 from biteband_sim.foods import FOOD_NAMES
 from biteband_sim.runner.simulator import AttemptConfig, Simulator
 from biteband_sim.scene.background import check_background, depth_below_dome_m, in_leaf_frame
 from biteband_sim.scene.environment import PLATE_WELL_RADIUS_M
 from biteband_sim.scene.fork import tine_tips_in_fork_m
 from biteband_sim.seed import check_seed
+from biteband_sim.worker_pool import map_trials
 
 # A tip or an item centre deeper than this below the plate's surface, inside the well, is in
 # the ceramic: contact penetration of a few tenths of a mm is normal, a millimetre is not.

@@ -3,7 +3,7 @@
     from biteband_sim.online import exp1_config, run_experiment
     summary = run_experiment(exp1_config(seeds=3), Path("runs/exp1"), workers=2)
 
-Trials (learner x seed index) run in worker processes (``evaluation.parallel.map_trials``,
+Trials (learner x seed index) run in worker processes (``biteband_sim.worker_pool.map_trials``,
 spawn pool); each is a pure function of its job, so the attempts table does not depend on the
 number of workers. The run folder receives ``config.json`` first (it claims the folder), then
 each finished trial under ``trials/`` (``online.trial_cache``: what ``resume`` picks up after an
@@ -19,13 +19,13 @@ from pathlib import Path
 from typing import Any
 
 import biteband_sim
-from biteband_sim.evaluation.parallel import map_trials
 from biteband_sim.online.best_sets import BestSetTable, load_best_sets
 from biteband_sim.online.config import ExperimentConfig, canonical_key, file_sha256
 from biteband_sim.online.errors import ExperimentInputError
 from biteband_sim.online.run_folder import FORMAT_NAME, FORMAT_VERSION, check_run_folder, write_json
 from biteband_sim.online.trial import TrialJob, TrialResult, run_trial
 from biteband_sim.online.trial_cache import TrialCache
+from biteband_sim.worker_pool import map_trials
 
 SEEDING = ("world(food, generation) = SeedSequence(seed, spawn_key=(0, seed_index, FOOD_NAMES.index(food), "
            "generation)); policy = SeedSequence(seed, spawn_key=(1, LEARNERS.index(learner), seed_index)); "

@@ -3,7 +3,7 @@
 import pytest
 
 from biteband_sim.errors import ConfigError
-from biteband_sim.evaluation.parallel import map_trials
+from biteband_sim.worker_pool import map_trials
 
 
 @pytest.mark.parametrize("workers, chunksize", [(1, None), (2, None), (2, 1)])
