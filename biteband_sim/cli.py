@@ -27,9 +27,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from biteband_sim.actions import ACTIONS, parse_action
+from biteband_sim.backgrounds import BACKGROUNDS, check_background
 from biteband_sim.errors import BitebandError, OutputPathError
 from biteband_sim.foods import FOOD_NAMES, get_food
-from biteband_sim.scene.background import BACKGROUNDS, check_background
 from biteband_sim.seed import check_seed
 
 if TYPE_CHECKING:

@@ -7,9 +7,8 @@ from dataclasses import dataclass
 from importlib import resources
 
 from biteband_sim.actions import ACTION_NAMES
-from biteband_sim.errors import InvalidChoice
+from biteband_sim.backgrounds import BACKGROUNDS, check_background
 
-BACKGROUNDS: tuple[str, ...] = ("isolated", "wall", "lettuce")
 _CSV = "real_robot_trials.csv"
 
 
@@ -37,8 +36,7 @@ def load_real_rates(backgrounds: tuple[str, ...] = ("isolated",)) -> RealRates:
         InvalidChoice: for a background that is not in the data set.
     """
     for b in backgrounds:
-        if b not in BACKGROUNDS:
-            raise InvalidChoice("background", b, BACKGROUNDS)
+        check_background(b)
     successes: dict[str, dict[str, int]] = {}
     trials: dict[str, dict[str, int]] = {}
     text = resources.files("biteband_sim.calibration").joinpath("data", _CSV).read_text()

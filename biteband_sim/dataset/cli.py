@@ -12,11 +12,11 @@ import json
 import sys
 from pathlib import Path
 
+from biteband_sim.backgrounds import BACKGROUNDS
 from biteband_sim.errors import BitebandError
 
 EXIT_OK = 0
 EXIT_USAGE = 2
-_BACKGROUNDS_HELP = "isolated, wall, lettuce"
 
 
 def _fail(exc: object) -> int:
@@ -99,7 +99,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     c.add_argument("--attempts-per-action", type=int, required=True, metavar="N",
                    help="N: 6 x N attempts per food x background")
     c.add_argument("--backgrounds", default="isolated",
-                   help=f"comma-separated backgrounds (default isolated): {_BACKGROUNDS_HELP}")
+                   help=f"comma-separated backgrounds (default isolated): {', '.join(BACKGROUNDS)}")
     c.add_argument("--all-actions", action="store_true",
                    help="also attempt all six strategies from each context's state "
                         "(counterfactual ground truth; 6x the time)")

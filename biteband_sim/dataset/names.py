@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from biteband_sim.actions import ACTION_NAMES, N_ACTIONS
+from biteband_sim.backgrounds import BACKGROUNDS
 from biteband_sim.perception.context import CROP_SIZE_PX
-from biteband_sim.scene.background import BACKGROUNDS
 
 # Depth is stored in whole millimetres; 0 marks an invalid pixel (as in the crop's 0.0 m).
 DEPTH_MM_PER_M = 1000.0

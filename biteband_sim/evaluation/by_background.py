@@ -13,8 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from biteband_sim.backgrounds import BACKGROUNDS
 from biteband_sim.calibration import load_real_rates
-from biteband_sim.dataset.names import BACKGROUNDS
 from biteband_sim.errors import ConfigError
 from biteband_sim.evaluation.noise_floor import Floor, RealCell, perfect_simulator_floor
 

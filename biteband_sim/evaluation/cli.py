@@ -9,9 +9,9 @@ from pathlib import Path
 
 from biteband_sim.actions import ACTION_NAMES, parse_action
 from biteband_sim.atomic import atomic_write, check_output_file
+from biteband_sim.backgrounds import BACKGROUNDS, check_background
 from biteband_sim.errors import BitebandError, ConfigError, InvalidChoice
 from biteband_sim.foods import FOOD_NAMES, get_food
-from biteband_sim.scene.background import BACKGROUNDS, check_background
 
 EXIT_OK = 0
 EXIT_USAGE = 2

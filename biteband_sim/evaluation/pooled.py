@@ -18,9 +18,9 @@ from __future__ import annotations
 from typing import Any
 
 from biteband_sim.actions import ACTION_NAMES
+from biteband_sim.backgrounds import BACKGROUNDS
 from biteband_sim.errors import ConfigError
 from biteband_sim.evaluation.noise_floor import RealCell, cells_with_real_data
-from biteband_sim.scene.background import BACKGROUNDS
 
 
 def table_background(doc: dict[str, Any]) -> str:

@@ -18,12 +18,12 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from biteband_sim.actions import ACTION_NAMES, ACTIONS
+from biteband_sim.backgrounds import BACKGROUNDS, check_background
 from biteband_sim.calibration import RealRates, load_real_rates
 from biteband_sim.errors import ConfigError, InvalidChoice
 from biteband_sim.evaluation.proportions import wilson_interval
 from biteband_sim.evaluation.trials import TrialSpec, run_trial
 from biteband_sim.foods import FOOD_NAMES
-from biteband_sim.scene.background import BACKGROUNDS, check_background
 from biteband_sim.seed import check_seed
 from biteband_sim.worker_pool import map_trials
 

@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 from biteband_sim.atomic import check_output_file
+from biteband_sim.backgrounds import BACKGROUNDS
 from biteband_sim.errors import BitebandError, ConfigError
 from biteband_sim.features.defaults import (DEFAULT_BATCH_SIZE, DEFAULT_DIM, DEFAULT_EPOCHS,
                                            DEFAULT_EXPORT_MAX_MB, DEFAULT_NUM_THREADS,
@@ -22,7 +23,6 @@ from biteband_sim.foods import FOOD_NAMES
 
 EXIT_OK = 0
 EXIT_USAGE = 2
-_BACKGROUNDS = ("isolated", "wall", "lettuce")  # help text only; validated by the simulator
 
 
 def _fail(message: object) -> int:
@@ -70,7 +70,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     )
     f.add_argument("--checkpoint", required=True, type=Path, metavar="models/NAME.pt")
     f.add_argument("--food", required=True, metavar="NAME", help=f"one of: {', '.join(FOOD_NAMES)}")
-    f.add_argument("--background", default="isolated", help=f"one of: {', '.join(_BACKGROUNDS)} (default %(default)s)")
+    f.add_argument("--background", default="isolated", help=f"one of: {', '.join(BACKGROUNDS)} (default %(default)s)")
     f.add_argument("--seed", type=int, default=0, help="world seed of the context (default %(default)s)")
     f.add_argument("--dim", type=int, default=None, metavar="D", help="refuse a checkpoint of another d")
     f.add_argument("--json", action="store_true", help="print one JSON object")

@@ -26,7 +26,7 @@ if TYPE_CHECKING:  # the CLI imports this module for its names: keep mujoco out 
 
     from biteband_sim.foods.base import FoodItem
 
-BACKGROUNDS = ("isolated", "wall", "lettuce")
+from biteband_sim.backgrounds import BACKGROUNDS  # the one definition, re-exported here
 
 # Lettuce leaves: a romaine / butterhead leaf blade is ~0.3-0.5 mm thick, but a loose bed of a
 # few crumpled leaves stands a few mm high; modelled as low domes LEAF_HEIGHT_M high under the
