@@ -13,7 +13,6 @@ imported only by the modules that need them.
 """
 
 from biteband_sim.bandit.comparator import PiStar, fit_pi_star
-from biteband_sim.bandit.dataset import LoggedDataset, load_dataset, save_dataset
 from biteband_sim.bandit.doubly_robust import (
     action_means,
     dr_losses,
@@ -24,8 +23,9 @@ from biteband_sim.bandit.environment import BiteEnvironment, make_environment, p
 from biteband_sim.bandit.epsilon_greedy import EpsilonGreedy, EpsilonGreedyConfig, Greedy
 from biteband_sim.bandit.errors import DatasetError, InvalidInput, PolicyFileError
 from biteband_sim.bandit.features import project_features
-from biteband_sim.bandit.linucb import LinUCB, LinUCBConfig
 from biteband_sim.bandit.lints import LinTS, LinTSConfig
+from biteband_sim.bandit.linucb import LinUCB, LinUCBConfig
+from biteband_sim.bandit.logged_bites import LoggedDataset, load_dataset, save_dataset
 from biteband_sim.bandit.oracle import OracleConfig, RegressionOracle
 from biteband_sim.bandit.persistence import load, load_policy, save, save_policy
 from biteband_sim.bandit.policy import REGISTRY, Policy

@@ -22,8 +22,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from biteband_sim.bandit.dataset import LoggedDataset
 from biteband_sim.bandit.errors import DatasetError
+from biteband_sim.bandit.logged_bites import LoggedDataset
 
 
 def action_means(dataset: LoggedDataset) -> np.ndarray:

@@ -21,9 +21,9 @@ from typing import Literal
 import numpy as np
 
 from biteband_sim.bandit._validate import check_action
-from biteband_sim.bandit.dataset import LoggedDataset
 from biteband_sim.bandit.doubly_robust import dr_losses
 from biteband_sim.bandit.errors import DatasetError
+from biteband_sim.bandit.logged_bites import LoggedDataset
 from biteband_sim.errors import InvalidChoice
 
 CostSource = Literal["auto", "dr", "full"]

@@ -24,6 +24,7 @@ Contract shared by every policy:
 from __future__ import annotations
 
 import abc
+import dataclasses
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -31,6 +32,7 @@ import numpy as np
 
 from biteband_sim.bandit._validate import check_action, check_cost, check_phi, check_prob
 from biteband_sim.bandit.oracle import OracleConfig, RegressionOracle
+from biteband_sim.bandit.policy_file import write_policy_file
 from biteband_sim.errors import ConfigError
 from biteband_sim.seed import check_seed
 
@@ -40,7 +42,7 @@ TIE_RTOL = 1e-12
 
 SeedLike = int | np.random.Generator
 
-# kind -> class, filled by Policy.__init_subclass__; persistence looks classes up here.
+# kind -> class, filled by Policy.__init_subclass__; persistence.load_policy looks classes up here.
 REGISTRY: dict[str, type[Policy]] = {}
 
 
@@ -170,12 +172,12 @@ class Policy(abc.ABC):
     def save(self, path: str | Path) -> None:
         """Write hyper-parameters, learned state and generator state atomically to ``path``.
 
-        See ``persistence.py`` for the format. Raises ``OutputPathError`` if unwritable.
+        See ``policy_file.py`` for the format; ``persistence.load_policy`` reads it back.
+        Raises ``OutputPathError`` if unwritable.
         """
-        # Imported here: persistence needs the policy classes, so a top import would cycle.
-        from biteband_sim.bandit.persistence import save_policy
-
-        save_policy(self, path)
+        write_policy_file(path, self.kind, dataclasses.asdict(self.config), self.rounds,
+                          self.rng.bit_generator.state,
+                          [model.state() for model in self.oracle.models])
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.config!r}, rounds={self.rounds})"

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from biteband_sim.bandit.dataset import LoggedDataset, load_dataset
+from biteband_sim.bandit.logged_bites import LoggedDataset, load_dataset
 from biteband_sim.bandit.synthetic import SyntheticConfig, make_synthetic_log
 
 DEFAULT_LOGGED_DATASET = Path("data/logged/spanet_no_apple_banana_grape.npz")

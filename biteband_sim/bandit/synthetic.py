@@ -21,7 +21,7 @@ import numpy as np
 
 from biteband_sim.actions import N_ACTIONS
 from biteband_sim.bandit._validate import require_int, require_real
-from biteband_sim.bandit.dataset import LoggedDataset
+from biteband_sim.bandit.logged_bites import LoggedDataset
 
 # Base failure probability per action, in ACTION_NAMES order (VS-0, VS-90, TV-0, TV-90, TA-0,
 # TA-90). Illustrative values following the paper's Sec. IV-A description (see module docstring).

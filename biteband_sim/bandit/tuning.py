@@ -29,11 +29,11 @@ import numpy as np
 
 from biteband_sim.bandit._validate import require_int, require_real
 from biteband_sim.bandit.comparator import fit_pi_star
-from biteband_sim.bandit.dataset import LoggedDataset
 from biteband_sim.bandit.environment import BiteEnvironment, CostSource, pool_costs
 from biteband_sim.bandit.epsilon_greedy import EpsilonGreedy, EpsilonGreedyConfig, Greedy
 from biteband_sim.bandit.features import project_features
 from biteband_sim.bandit.linucb import LinUCB, LinUCBConfig
+from biteband_sim.bandit.logged_bites import LoggedDataset
 from biteband_sim.bandit.policy import Policy
 from biteband_sim.bandit.run import run_policy
 from biteband_sim.bandit.stats import mean_ci95

@@ -19,8 +19,8 @@ from typing import Literal
 
 import numpy as np
 
-from biteband_sim.bandit.dataset import LoggedDataset
 from biteband_sim.bandit.doubly_robust import dr_losses
+from biteband_sim.bandit.logged_bites import LoggedDataset
 from biteband_sim.bandit.policy import Policy
 from biteband_sim.errors import ConfigError, InvalidChoice
 

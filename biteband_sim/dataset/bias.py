@@ -76,7 +76,7 @@ def measure_bias(ds: AttemptDataset, replicates: int = DEFAULT_REPLICATES,
             non-discarded attempts.
         ConfigError: ``replicates`` < 2.
     """
-    from biteband_sim.bandit.dataset import LoggedDataset
+    from biteband_sim.bandit.logged_bites import LoggedDataset
 
     if replicates < 2:
         raise ConfigError(f"replicates must be >= 2, got {replicates}")

@@ -169,7 +169,7 @@ class AttemptDataset:
         Raises:
             DatasetError: features of another length, or no row left.
         """
-        from biteband_sim.bandit.dataset import LoggedDataset
+        from biteband_sim.bandit.logged_bites import LoggedDataset
 
         if with_full_loss is None:
             with_full_loss = self.manifest.all_actions

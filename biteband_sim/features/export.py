@@ -1,6 +1,6 @@
 """Export a logged data set's features: featurize every kept attempt, write a ``LoggedDataset``.
 
-The file is the bandit's ``.npz`` format (``biteband_sim.bandit.dataset``, version 1: the
+The file is the bandit's ``.npz`` format (``biteband_sim.bandit.logged_bites``, version 1: the
 learner's ``load_dataset`` reads it unchanged) written compactly: ``features`` as float16
 (about 3 significant digits, plenty for ridge regression on features of this scale), stored
 column-major so that each unit's values lie together (ReLU units that are zero on many items,
@@ -27,7 +27,7 @@ import numpy as np
 
 from biteband_sim.actions import ACTION_NAMES, N_ACTIONS
 from biteband_sim.atomic import atomic_write
-from biteband_sim.bandit.dataset import FORMAT_VERSION, LoggedDataset
+from biteband_sim.bandit.logged_bites import FORMAT_VERSION, LoggedDataset
 from biteband_sim.features.defaults import DEFAULT_EXPORT_MAX_MB
 from biteband_sim.features.errors import FeaturizerError
 from biteband_sim.features.featurize import Featurizer

@@ -20,8 +20,8 @@ import pandas as pd
 import torch
 
 from biteband_sim.actions import N_ACTIONS
-from biteband_sim.bandit.dataset import LoggedDataset
 from biteband_sim.bandit.doubly_robust import action_means, dr_losses, herding_imputation
+from biteband_sim.bandit.logged_bites import LoggedDataset
 from biteband_sim.features.errors import TrainingDataError
 
 

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from biteband_sim.bandit.dataset import load_dataset
+from biteband_sim.bandit.logged_bites import load_dataset
 from biteband_sim.cli import main
 
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from biteband_sim.bandit.dataset import LoggedDataset, load_dataset
+from biteband_sim.bandit.logged_bites import LoggedDataset, load_dataset
 from biteband_sim.features.errors import FeaturizerError
 from biteband_sim.features.export import export_features, round_mantissa, save_compact
 from biteband_sim.features.featurize import Featurizer

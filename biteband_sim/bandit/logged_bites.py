@@ -1,4 +1,7 @@
-"""The logged bite-acquisition data set: (features, food, action, loss, propensity) rows.
+"""The bandit's logged bites: (features, food, action, loss, propensity) rows.
+
+(Not the simulator's logged-attempt data set, ``biteband_sim.dataset``: that one holds the raw
+attempts and their RGBD crops; ``biteband export-features`` turns it into this file.)
 
 In memory a ``LoggedDataset``; on disk a NumPy ``.npz`` or an Apache Parquet file (format
 ``biteband-logged-bites`` version 1), chosen by the file suffix.
@@ -242,69 +245,77 @@ def load_dataset(path: str | Path, n_actions: int = N_ACTIONS) -> LoggedDataset:
     if not source.is_file():
         raise DatasetError(f"data set {source} does not exist")
     if source.suffix == ".npz":
-        try:
-            with np.load(source, allow_pickle=False) as z:
-                data = {k: z[k] for k in z.files}
-        except (OSError, ValueError) as exc:
-            raise DatasetError(f"cannot read {source}: {exc}") from None
-        version = int(data["format_version"]) if "format_version" in data else None
-        if version != FORMAT_VERSION:
-            raise DatasetError(f"{source}: format_version {version} unsupported; valid: {FORMAT_VERSION}")
-        required = ("features", "food", "food_names", "action", "loss", "propensity")
-        missing = [k for k in required if k not in data]
-        if missing:
-            raise DatasetError(f"{source}: missing fields {missing}")
-        if "action_names" in data:
-            _check_action_names(data["action_names"], n_actions)
-        return LoggedDataset(
-            data["features"],
-            data["food"],
-            tuple(str(s) for s in data["food_names"].tolist()),
-            data["action"],
-            data["loss"],
-            data["propensity"],
-            data.get("full_loss"),
-            n_actions,
-            str(source),
-        )
+        return _load_npz(source, n_actions)
     if source.suffix == ".parquet":
-        _, pq = _pyarrow()
-        try:
-            table = pq.read_table(source)
-        except Exception as exc:  # pyarrow raises several unrelated types for a bad file
-            raise DatasetError(f"cannot read {source}: {exc}") from None
-        meta = {k.decode(): v.decode() for k, v in (table.schema.metadata or {}).items()}
-        if meta.get("biteband_format_version") != str(FORMAT_VERSION):
-            raise DatasetError(f"{source}: biteband_format_version must be {FORMAT_VERSION}")
-        required = ("features", "food", "action", "loss", "propensity")
-        missing = [k for k in required if k not in table.column_names]
-        if missing:
-            raise DatasetError(f"{source}: missing columns {missing}")
-        food_text = table.column("food").to_pylist()
-        names = tuple(json.loads(meta["food_names"])) if "food_names" in meta else tuple(
-            dict.fromkeys(food_text)
-        )
-        index = {name: i for i, name in enumerate(names)}
-        try:
-            food = np.array([index[f] for f in food_text], dtype=np.int64)
-        except KeyError as exc:
-            raise DatasetError(f"{source}: food {exc.args[0]!r} not in food_names") from None
-        features = np.array(table.column("features").to_pylist(), dtype=np.float64)
-        full = None
-        if "full_loss" in table.column_names:
-            full = np.array(table.column("full_loss").to_pylist(), dtype=np.float64)
-        return LoggedDataset(
-            features,
-            food,
-            names,
-            table.column("action").to_numpy(),
-            table.column("loss").to_numpy(),
-            table.column("propensity").to_numpy(),
-            full,
-            n_actions,
-            str(source),
-        )
+        return _load_parquet(source, n_actions)
     raise DatasetError(f"unknown data set suffix {source.suffix!r}; valid: {', '.join(SUFFIXES)}")
+
+
+def _load_npz(source: Path, n_actions: int) -> LoggedDataset:
+    try:
+        with np.load(source, allow_pickle=False) as z:
+            data = {k: z[k] for k in z.files}
+    except (OSError, ValueError) as exc:
+        raise DatasetError(f"cannot read {source}: {exc}") from None
+    version = int(data["format_version"]) if "format_version" in data else None
+    if version != FORMAT_VERSION:
+        raise DatasetError(f"{source}: format_version {version} unsupported; valid: {FORMAT_VERSION}")
+    required = ("features", "food", "food_names", "action", "loss", "propensity")
+    missing = [k for k in required if k not in data]
+    if missing:
+        raise DatasetError(f"{source}: missing fields {missing}")
+    if "action_names" in data:
+        _check_action_names(data["action_names"], n_actions)
+    return LoggedDataset(
+        data["features"],
+        data["food"],
+        tuple(str(s) for s in data["food_names"].tolist()),
+        data["action"],
+        data["loss"],
+        data["propensity"],
+        data.get("full_loss"),
+        n_actions,
+        str(source),
+    )
+
+
+def _load_parquet(source: Path, n_actions: int) -> LoggedDataset:
+    _, pq = _pyarrow()
+    try:
+        table = pq.read_table(source)
+    except Exception as exc:  # pyarrow raises several unrelated types for a bad file
+        raise DatasetError(f"cannot read {source}: {exc}") from None
+    meta = {k.decode(): v.decode() for k, v in (table.schema.metadata or {}).items()}
+    if meta.get("biteband_format_version") != str(FORMAT_VERSION):
+        raise DatasetError(f"{source}: biteband_format_version must be {FORMAT_VERSION}")
+    required = ("features", "food", "action", "loss", "propensity")
+    missing = [k for k in required if k not in table.column_names]
+    if missing:
+        raise DatasetError(f"{source}: missing columns {missing}")
+    food_text = table.column("food").to_pylist()
+    names = tuple(json.loads(meta["food_names"])) if "food_names" in meta else tuple(
+        dict.fromkeys(food_text)
+    )
+    index = {name: i for i, name in enumerate(names)}
+    try:
+        food = np.array([index[f] for f in food_text], dtype=np.int64)
+    except KeyError as exc:
+        raise DatasetError(f"{source}: food {exc.args[0]!r} not in food_names") from None
+    features = np.array(table.column("features").to_pylist(), dtype=np.float64)
+    full = None
+    if "full_loss" in table.column_names:
+        full = np.array(table.column("full_loss").to_pylist(), dtype=np.float64)
+    return LoggedDataset(
+        features,
+        food,
+        names,
+        table.column("action").to_numpy(),
+        table.column("loss").to_numpy(),
+        table.column("propensity").to_numpy(),
+        full,
+        n_actions,
+        str(source),
+    )
 
 
 def _pyarrow():  # type: ignore[no-untyped-def]
