@@ -55,6 +55,12 @@ def atomic_write(path: str | Path, mode: str = "wb") -> Iterator[IO]:  # type: i
         raise
 
 
+def write_text_atomic(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` atomically (see ``atomic_write``)."""
+    with atomic_write(path, "w") as handle:
+        handle.write(text)
+
+
 def check_output_file(path: Path | None, suffix: str | None = None) -> None:
     """Fail before any work if ``path`` cannot be written as ``--out`` (a wrong ``suffix``, a
     missing or read-only folder, a folder in its place); None passes."""

@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING
 
 from biteband_sim.actions import ACTIONS, parse_action
 from biteband_sim.backgrounds import BACKGROUNDS, check_background
+from biteband_sim.cli_support import EXIT_OK, PROG, OneLineParser, add_seed, fail
 from biteband_sim.errors import BitebandError, OutputPathError
 from biteband_sim.foods import FOOD_NAMES, get_food
 from biteband_sim.seed import check_seed
@@ -35,32 +36,12 @@ from biteband_sim.seed import check_seed
 if TYPE_CHECKING:
     from biteband_sim.runner.simulator import AttemptRecord, Simulator
 
-PROG = "biteband"
-EXIT_OK = 0
-EXIT_USAGE = 2
-
 # Arm links recorded besides the fork, the food and the plate: the JACO bodies as dm_control
 # names them ("b_base", "b_1".."b_6"), under the "jaco/" prefix the scene attaches them with.
 _ARM_LINK_PREFIX = "jaco/b_"
 _PLATE_BODY = "plate"
 
 _ACTION_CHOICES = ", ".join(f"{a.action_id} {a.name}" for a in ACTIONS)
-
-
-class _OneLineParser(argparse.ArgumentParser):
-    """An ArgumentParser whose usage errors are a single line on stderr (exit status 2).
-
-    argparse's default prints the whole usage block before the message; bad input should read
-    as one line that names what is valid.
-    """
-
-    def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
-
-
-def _fail(message: object) -> int:
-    print(f"{PROG}: error: {message}", file=sys.stderr)
-    return EXIT_USAGE
 
 
 # -- attempt ---------------------------------------------------------------------------------
@@ -95,7 +76,7 @@ def _register_attempt(subparsers: argparse._SubParsersAction) -> None:  # type: 
         metavar="ACTION",
         help=f"strategy, by name or id (case-insensitive): {_ACTION_CHOICES}",
     )
-    p.add_argument("--seed", type=int, default=0, help="seed of every random choice (default %(default)s)")
+    add_seed(p)
     p.add_argument(
         "--background",
         default="isolated",
@@ -168,9 +149,9 @@ def _run_attempt(args: argparse.Namespace) -> int:
                 raise
             recorder.close()
     except BitebandError as exc:
-        return _fail(exc)
+        return fail(exc)
     except OSError as exc:  # e.g. a recording folder removed mid-run; still one line
-        return _fail(OutputPathError(f"cannot write output: {exc}"))
+        return fail(OutputPathError(f"cannot write output: {exc}"))
 
     fired = sim.warnings()
     if fired:
@@ -191,12 +172,12 @@ def _run_attempt(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``biteband`` parser with every subcommand; each sets ``func(args) -> exit status``."""
-    parser = _OneLineParser(
+    parser = OneLineParser(
         prog=PROG,
         description="Simulated robot-assisted bite acquisition: a JACO arm skewering food with a fork.",
     )
     subparsers = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
-                                       parser_class=_OneLineParser)
+                                       parser_class=OneLineParser)
     _register_attempt(subparsers)
     from biteband_sim.bandit.cli import register as register_tune
 
@@ -225,7 +206,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.func(args))
     except BitebandError as exc:  # a handler that let one through: still one line, no traceback
-        return _fail(exc)
+        return fail(exc)
 
 
 if __name__ == "__main__":

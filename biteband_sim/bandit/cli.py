@@ -18,10 +18,10 @@ from biteband_sim.atomic import atomic_write
 from biteband_sim.bandit.environment import COST_SOURCES
 from biteband_sim.bandit.sources import DATASET_ENV_VAR, DEFAULT_LOGGED_DATASET, resolve_dataset
 from biteband_sim.bandit.tuning import DEFAULT_UNSEEN, PARAMS, SweepConfig, run_sweep
+from biteband_sim.cli_support import EXIT_OK, add_seed, add_workers, csv_list, fail
 from biteband_sim.errors import BitebandError, ConfigError, OutputPathError
 
-EXIT_OK = 0
-EXIT_USAGE = 2
+PROG = "biteband tune"
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -53,14 +53,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     )
     p.add_argument("--seeds", type=int, default=8, help="runs per value (default %(default)s)")
     p.add_argument("--horizon", type=int, default=150, help="rounds per run (default %(default)s)")
-    p.add_argument("--workers", type=int, default=1, help="processes (default %(default)s)")
+    add_workers(p)
     p.add_argument("--lam", type=float, default=100.0, help="lambda when not swept")
     p.add_argument("--epsilon", type=float, default=0.1, help="epsilon when not swept")
     p.add_argument("--alpha", type=float, default=0.01, help="alpha when not swept")
     p.add_argument("--dim", type=int, default=None, help="feature dim when not swept")
     p.add_argument("--costs", choices=COST_SOURCES, default="auto", help="cost source")
     p.add_argument("--warm-start", action="store_true", help="pre-fit on the seen foods (DR)")
-    p.add_argument("--seed", type=int, default=0, help="base seed of every generator")
+    add_seed(p, "base seed of every generator")
     p.add_argument("--json", action="store_true", help="print the results JSON to stdout")
     p.add_argument("--out", type=Path, default=None, help="run folder (default runs/tune/<param>)")
     p.set_defaults(func=run_tune)
@@ -110,7 +110,7 @@ def run_tune(args: argparse.Namespace) -> int:
         config = SweepConfig(
             param=args.param,
             values=_parse_values(args.values),
-            unseen=tuple(s.strip() for s in args.unseen.split(",") if s.strip()),
+            unseen=csv_list(args.unseen),
             seeds=args.seeds,
             horizon=args.horizon,
             lam=args.lam,
@@ -137,8 +137,7 @@ def run_tune(args: argparse.Namespace) -> int:
 
         figures = write_figures(result, out_dir)
     except BitebandError as exc:
-        print(f"biteband tune: error: {exc}", file=sys.stderr)
-        return EXIT_USAGE
+        return fail(exc, PROG)
     if args.json:
         json.dump(payload, sys.stdout)
         sys.stdout.write("\n")

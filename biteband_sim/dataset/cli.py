@@ -9,23 +9,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 from biteband_sim.backgrounds import BACKGROUNDS
+from biteband_sim.cli_support import (ALL, EXIT_OK, add_json, add_no_progress, add_seed, add_workers,
+                                      csv_list, fail)
 from biteband_sim.errors import BitebandError
-
-EXIT_OK = 0
-EXIT_USAGE = 2
-
-
-def _fail(exc: object) -> int:
-    print(f"biteband: error: {exc}", file=sys.stderr)
-    return EXIT_USAGE
-
-
-def _csv(text: str) -> tuple[str, ...]:
-    return tuple(x.strip() for x in text.split(",") if x.strip())
 
 
 def _run_collect(args: argparse.Namespace) -> int:
@@ -34,15 +23,15 @@ def _run_collect(args: argparse.Namespace) -> int:
     try:
         from biteband_sim.foods import FOOD_NAMES
 
-        foods = FOOD_NAMES if args.foods.strip() == "all" else _csv(args.foods)
-        config = CollectConfig(foods=foods, backgrounds=_csv(args.backgrounds),
+        foods = FOOD_NAMES if args.foods.strip() == ALL else csv_list(args.foods)
+        config = CollectConfig(foods=foods, backgrounds=csv_list(args.backgrounds),
                                attempts_per_action=args.attempts_per_action, seed=args.seed,
                                all_actions=args.all_actions, workers=args.workers)
         report = collect(args.out, config, progress=not args.no_progress)
     except BitebandError as exc:
-        return _fail(exc)
+        return fail(exc)
     except OSError as exc:
-        return _fail(f"cannot write {args.out}: {exc}")
+        return fail(f"cannot write {args.out}: {exc}")
     if args.json:
         print(json.dumps(report.to_json_dict(), indent=1))
         return EXIT_OK
@@ -67,7 +56,7 @@ def _run_info(args: argparse.Namespace) -> int:
     try:
         info = summarize(_open(args.dir))
     except BitebandError as exc:
-        return _fail(exc)
+        return fail(exc)
     print(json.dumps(info, indent=1) if args.json else format_summary(info))
     return EXIT_OK
 
@@ -78,7 +67,7 @@ def _run_bias(args: argparse.Namespace) -> int:
     try:
         report = measure_bias(_open(args.dir), replicates=args.replicates, seed=args.seed)
     except BitebandError as exc:
-        return _fail(exc)
+        return fail(exc)
     print(json.dumps(report, indent=1) if args.json else format_bias(report))
     return EXIT_OK
 
@@ -103,11 +92,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     c.add_argument("--all-actions", action="store_true",
                    help="also attempt all six strategies from each context's state "
                         "(counterfactual ground truth; 6x the time)")
-    c.add_argument("--seed", type=int, default=0, help="collection seed (default 0)")
-    c.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    add_seed(c, "collection seed")
+    add_workers(c)
     c.add_argument("--out", type=Path, required=True, metavar="DIR", help="data set directory")
-    c.add_argument("--json", action="store_true", help="print the summary as one JSON object")
-    c.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_json(c, "the summary")
+    add_no_progress(c)
     c.set_defaults(func=_run_collect)
 
     d = subparsers.add_parser("dataset", help="inspect a logged-attempt data set (info, bias)",
@@ -128,6 +117,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                      "context, per food x background and per food x action."))
     b.add_argument("dir", type=Path, metavar="DIR")
     b.add_argument("--replicates", type=int, default=200, help="replayed draws (default 200)")
-    b.add_argument("--seed", type=int, default=0, help="seed of the replayed draws (default 0)")
+    add_seed(b, "seed of the replayed draws")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.set_defaults(func=_run_bias)

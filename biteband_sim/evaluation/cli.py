@@ -4,63 +4,34 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
-from biteband_sim.actions import ACTION_NAMES, parse_action
-from biteband_sim.atomic import atomic_write, check_output_file
+from biteband_sim.actions import ACTION_NAMES
+from biteband_sim.atomic import check_output_file, write_text_atomic
 from biteband_sim.backgrounds import BACKGROUNDS, check_background
+from biteband_sim.cli_support import (ALL, EXIT_OK, action_list, add_json, add_no_progress, add_seed,
+                                      add_workers, choice_list, csv_list, fail)
 from biteband_sim.errors import BitebandError, ConfigError, InvalidChoice
-from biteband_sim.foods import FOOD_NAMES, get_food
-
-EXIT_OK = 0
-EXIT_USAGE = 2
-
-
-def _csv_list(text: str) -> tuple[str, ...]:
-    return tuple(x.strip() for x in text.split(",") if x.strip())
-
-
-def write_text_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` atomically (see ``biteband_sim.atomic``)."""
-    with atomic_write(path, "w") as handle:
-        handle.write(text)
-
-
-def _parse_foods(text: str | None) -> tuple[str, ...]:
-    if text is None:
-        return FOOD_NAMES
-    foods = _csv_list(text)
-    for f in foods:
-        get_food(f)
-    return foods
-
-
-def _parse_actions(text: str | None) -> tuple[str, ...]:
-    if text is None:
-        return ACTION_NAMES
-    names = tuple(parse_action(a).name for a in _csv_list(text))
-    return tuple(a for a in ACTION_NAMES if a in names)
+from biteband_sim.foods import FOOD_NAMES
 
 
 def _run_success_table(args: argparse.Namespace) -> int:
     from biteband_sim.evaluation.success_table import TableConfig, format_table, run_success_table
 
     try:
-        foods = _parse_foods(args.foods)
-        actions = _parse_actions(args.actions)
+        foods = choice_list(args.foods, "food", FOOD_NAMES)
+        actions = action_list(args.actions)
         background = check_background(args.background)
         real = args.real_backgrounds or background
-        if real not in (*BACKGROUNDS, "all"):
-            raise InvalidChoice("real backgrounds", real, (*BACKGROUNDS, "all"))
-        backgrounds = BACKGROUNDS if real == "all" else (real,)
+        if real not in (*BACKGROUNDS, ALL):
+            raise InvalidChoice("real backgrounds", real, (*BACKGROUNDS, ALL))
+        backgrounds = BACKGROUNDS if real == ALL else (real,)
         check_output_file(args.out)
         config = TableConfig(foods=foods, actions=actions, trials=args.trials, seed=args.seed,
                              workers=args.workers, real_backgrounds=backgrounds,
                              background=background)
     except BitebandError as exc:
-        print(f"biteband: error: {exc}", file=sys.stderr)
-        return EXIT_USAGE
+        return fail(exc)
     table = run_success_table(config, progress=not args.no_progress)
     payload = table.to_json_dict()
     text = json.dumps(payload, indent=1) if args.json else format_table(table)
@@ -74,15 +45,13 @@ def _run_stress(args: argparse.Namespace) -> int:
     from biteband_sim.evaluation.stress import StressConfig, run_stress
 
     try:
-        foods = _parse_foods(args.foods)
-        backgrounds = BACKGROUNDS if args.backgrounds.strip() == "all" \
-            else _csv_list(args.backgrounds)
+        foods = choice_list(args.foods, "food", FOOD_NAMES)
+        backgrounds = BACKGROUNDS if args.backgrounds.strip() == ALL else csv_list(args.backgrounds)
         check_output_file(args.out)
         config = StressConfig(attempts=args.attempts, seed=args.seed, workers=args.workers,
                               foods=foods, backgrounds=backgrounds)
     except BitebandError as exc:
-        print(f"biteband: error: {exc}", file=sys.stderr)
-        return EXIT_USAGE
+        return fail(exc)
     report = run_stress(config, progress=not args.no_progress)
     if args.json:
         print(json.dumps(report, indent=1))
@@ -119,17 +88,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p.add_argument("--actions", help=f"comma-separated strategies by name or id (default all): "
                                      f"{', '.join(ACTION_NAMES)}")
     p.add_argument("--trials", type=int, default=30, help="attempts per cell (default 30)")
-    p.add_argument("--seed", type=int, default=0, help="study seed (default 0)")
-    p.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    add_seed(p, "study seed")
+    add_workers(p)
     p.add_argument("--background", default="isolated",
                    help=f"where the items lie: {', '.join(BACKGROUNDS)} (default isolated, the "
                         f"bare plate)")
     p.add_argument("--real-backgrounds", default=None,
                    help=f"real rows to compare with: one of {', '.join(BACKGROUNDS)}, or all "
                         f"(default: the rows of --background)")
-    p.add_argument("--json", action="store_true", help="print the table as one JSON object")
+    add_json(p, "the table")
     p.add_argument("--out", type=Path, help="also write the JSON to this file (atomically)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_no_progress(p)
     p.set_defaults(func=_run_success_table)
 
     s = subparsers.add_parser(
@@ -143,15 +112,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
             "crashes and unclassified attempts."),
     )
     s.add_argument("--attempts", type=int, required=True, help="number of attempts")
-    s.add_argument("--seed", type=int, default=0, help="study seed (default 0)")
-    s.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    add_seed(s, "study seed")
+    add_workers(s)
     s.add_argument("--foods", help=f"comma-separated foods to draw from (default all)")
     s.add_argument("--backgrounds", default="isolated",
                    help=f"comma-separated backgrounds to draw from, or all: "
                         f"{', '.join(BACKGROUNDS)} (default isolated)")
-    s.add_argument("--json", action="store_true", help="print the report as one JSON object")
+    add_json(s, "the report")
     s.add_argument("--out", type=Path, help="also write the JSON report to this file")
-    s.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_no_progress(s)
     s.set_defaults(func=_run_stress)
 
 

@@ -15,23 +15,13 @@ from pathlib import Path
 
 from biteband_sim.atomic import check_output_file
 from biteband_sim.backgrounds import BACKGROUNDS
+from biteband_sim.cli_support import EXIT_OK, add_json, add_seed, csv_list, fail
 from biteband_sim.errors import BitebandError, ConfigError
 from biteband_sim.features.defaults import (DEFAULT_BATCH_SIZE, DEFAULT_DIM, DEFAULT_EPOCHS,
                                            DEFAULT_EXPORT_MAX_MB, DEFAULT_NUM_THREADS,
                                            DEFAULT_VAL_FRACTION)
 from biteband_sim.foods import FOOD_NAMES
 
-EXIT_OK = 0
-EXIT_USAGE = 2
-
-
-def _fail(message: object) -> int:
-    print(f"biteband: error: {message}", file=sys.stderr)
-    return EXIT_USAGE
-
-
-def _csv(text: str) -> tuple[str, ...]:
-    return tuple(x.strip() for x in text.split(",") if x.strip())
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -53,7 +43,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p.add_argument("--dim", type=int, default=DEFAULT_DIM, metavar="D", help="feature dimension d (default %(default)s)")
     p.add_argument("--epochs", type=int, default=DEFAULT_EPOCHS, help="epochs (default %(default)s)")
     p.add_argument("--batch-size", type=int, default=DEFAULT_BATCH_SIZE, help="batch size (default %(default)s)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the split, weights and batch order (default %(default)s)")
+    add_seed(p, "seed of the split, weights and batch order")
     p.add_argument("--val-fraction", type=float, default=DEFAULT_VAL_FRACTION,
                    help="share of each food's contexts held out for validation (default %(default)s)")
     p.add_argument("--max-train", type=int, default=None, metavar="N", help="cap on training contexts (default: all)")
@@ -71,9 +61,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     f.add_argument("--checkpoint", required=True, type=Path, metavar="models/NAME.pt")
     f.add_argument("--food", required=True, metavar="NAME", help=f"one of: {', '.join(FOOD_NAMES)}")
     f.add_argument("--background", default="isolated", help=f"one of: {', '.join(BACKGROUNDS)} (default %(default)s)")
-    f.add_argument("--seed", type=int, default=0, help="world seed of the context (default %(default)s)")
+    add_seed(f, "world seed of the context")
     f.add_argument("--dim", type=int, default=None, metavar="D", help="refuse a checkpoint of another d")
-    f.add_argument("--json", action="store_true", help="print one JSON object")
+    add_json(f, "the features")
     f.set_defaults(func=_run_featurize)
 
     e = subparsers.add_parser(
@@ -99,7 +89,7 @@ def _run_train(args: argparse.Namespace) -> int:
 
         config = TrainConfig(dim=args.dim, epochs=args.epochs, batch_size=args.batch_size, seed=args.seed,
                              val_fraction=args.val_fraction, max_train=args.max_train,
-                             exclude=_csv(args.exclude), num_threads=args.threads)
+                             exclude=csv_list(args.exclude), num_threads=args.threads)
         check_output_file(args.out, ".pt")
         from biteband_sim.dataset.reader import AttemptDataset
 
@@ -112,7 +102,7 @@ def _run_train(args: argparse.Namespace) -> int:
         size = save_checkpoint(result.model, result.meta, args.out)
         md_path, json_path = write_model_card(result.report, args.out)
     except BitebandError as exc:
-        return _fail(exc)
+        return fail(exc)
     r = result.report
     print(f"{args.out}: d = {config.dim}, {size / 1e6:.2f} MB; trained on {r['data']['n_train']} contexts of "
           f"{len(r['included_foods'])} foods (excluded: {', '.join(config.exclude) or 'none'}) in "
@@ -140,7 +130,7 @@ def _run_featurize(args: argparse.Namespace) -> int:
         ctx = Simulator(args.food, args.seed, background=args.background).observe_context()
         phi = featurizer.featurize(ctx)
     except BitebandError as exc:
-        return _fail(exc)
+        return fail(exc)
     if not ctx.detected:
         print("biteband: warning: the item was not detected; features of an empty crop", file=sys.stderr)
     checksum = feature_checksum(phi)
@@ -173,7 +163,7 @@ def _run_export(args: argparse.Namespace) -> int:
         summary = export_features(dataset, featurizer, args.out, progress=not args.quiet,
                                   max_bytes=int(args.max_mb * 1e6))
     except BitebandError as exc:
-        return _fail(exc)
+        return fail(exc)
     print(f"{summary.path}: {summary.n_exported} of {summary.n_rows} attempts, d = {summary.dim}, "
           f"{summary.size_bytes / 1e6:.2f} MB ({100.0 * summary.zero_fraction:.0f}% zero features, "
           f"{summary.mantissa_bits} of 10 float16 mantissa bits) in {summary.wall_time_s:.1f} s")

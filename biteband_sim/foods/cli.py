@@ -12,10 +12,8 @@ import json
 import sys
 from typing import Any
 
-from biteband_sim.foods import FOOD_TYPES
-from biteband_sim.foods import scaling
-
-EXIT_OK = 0
+from biteband_sim.cli_support import EXIT_OK
+from biteband_sim.foods import FOOD_TYPES, scaling
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]

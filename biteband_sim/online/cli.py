@@ -14,20 +14,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from biteband_sim.cli_support import (EXIT_OK, add_json, add_no_progress, add_seed, add_workers,
+                                      choice_list, csv_list, fail)
 from biteband_sim.errors import BitebandError, OutputPathError
 from biteband_sim.online import defaults
-
-EXIT_OK = 0
-EXIT_USAGE = 2
-
-
-def _csv(text: str) -> tuple[str, ...]:
-    return tuple(x.strip() for x in text.split(",") if x.strip())
-
-
-def _fail(exc: object) -> int:
-    print(f"biteband: error: {exc}", file=sys.stderr)
-    return EXIT_USAGE
 
 
 def _common(p: argparse.ArgumentParser, default_out: str) -> None:
@@ -35,8 +25,8 @@ def _common(p: argparse.ArgumentParser, default_out: str) -> None:
                    help=f"comma-separated learners (default all): {', '.join(defaults.LEARNERS)}")
     p.add_argument("--seeds", type=int, default=defaults.DEFAULT_SEEDS,
                    help="trials per learner (default %(default)s; the reported study uses >= 30)")
-    p.add_argument("--seed", type=int, default=0, help="experiment seed (default %(default)s)")
-    p.add_argument("--workers", type=int, default=1, help="worker processes (default %(default)s)")
+    add_seed(p, "experiment seed")
+    add_workers(p)
     p.add_argument("--checkpoint", default=None, help="featurizer checkpoint (.pt)")
     p.add_argument("--best-sets", default=str(defaults.BEST_SETS_PATH),
                    help="best-set table JSON (default: the shipped one)")
@@ -49,8 +39,8 @@ def _common(p: argparse.ArgumentParser, default_out: str) -> None:
                    help="finish an interrupted run in --out: reuse its finished trials, run the rest")
     p.add_argument("--record-dir", type=Path, default=None,
                    help="write rerun recordings of every try of seed index 0 of each learner here")
-    p.add_argument("--json", action="store_true", help="print summary.json instead of the table")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_json(p, "summary.json")
+    add_no_progress(p)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -83,10 +73,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                      "within the 95%% Wilson interval of the top strategy's rate."))
     b.add_argument("--foods", default=",".join(defaults.BEST_SET_FOODS), help="comma-separated foods")
     b.add_argument("--trials", type=int, default=defaults.BEST_SET_TRIALS, help="attempts per cell")
-    b.add_argument("--seed", type=int, default=0, help="study seed (default %(default)s)")
-    b.add_argument("--workers", type=int, default=1, help="worker processes")
+    add_seed(b, "study seed")
+    add_workers(b)
     b.add_argument("--out", type=Path, default=defaults.BEST_SETS_PATH, help="JSON file to write")
-    b.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_no_progress(b)
     b.set_defaults(func=_run_best_sets)
 
 
@@ -122,9 +112,9 @@ def _run_online(args: argparse.Namespace, build: Any) -> int:
         summary = run_experiment(config, out, args.workers, args.force, args.record_dir,
                                  not args.no_progress, _command(), resume=args.resume)
     except BitebandError as exc:
-        return _fail(exc)
+        return fail(exc)
     except OSError as exc:
-        return _fail(OutputPathError(f"cannot write output: {exc}"))
+        return fail(OutputPathError(f"cannot write output: {exc}"))
     return _finish(summary, args)
 
 
@@ -132,7 +122,7 @@ def _run_exp1(args: argparse.Namespace) -> int:
     def build() -> tuple[Any, Path]:
         from biteband_sim.online.config import exp1_config
 
-        config = exp1_config(cycles=args.cycles, learners=_csv(args.learners), seeds=args.seeds,
+        config = exp1_config(cycles=args.cycles, learners=csv_list(args.learners), seeds=args.seeds,
                              seed=args.seed, checkpoint=args.checkpoint or defaults.EXP1_CHECKPOINT,
                              best_sets=args.best_sets, params=_params(args))
         return config, args.out
@@ -149,7 +139,7 @@ def _run_exp2(args: argparse.Namespace) -> int:
             kw["checkpoint"] = args.checkpoint
         if args.logged:
             kw["logged"] = args.logged
-        config = exp2_config(args.food, learners=_csv(args.learners), seeds=args.seeds,
+        config = exp2_config(args.food, learners=csv_list(args.learners), seeds=args.seeds,
                              seed=args.seed, best_sets=args.best_sets, params=_params(args), **kw)
         args.out = Path(str(args.out).format(food=args.food))
         return config, args.out
@@ -159,13 +149,10 @@ def _run_exp2(args: argparse.Namespace) -> int:
 
 def _run_best_sets(args: argparse.Namespace) -> int:
     try:
-        from biteband_sim.atomic import check_output_file
-        from biteband_sim.evaluation.cli import write_text_atomic
-        from biteband_sim.foods import get_food
+        from biteband_sim.atomic import check_output_file, write_text_atomic
+        from biteband_sim.foods import FOOD_NAMES
 
-        foods = _csv(args.foods)
-        for f in foods:
-            get_food(f)
+        foods = choice_list(args.foods, "food", FOOD_NAMES)
         check_output_file(args.out)
         from biteband_sim.evaluation.success_table import TableConfig, run_success_table
 
@@ -179,7 +166,7 @@ def _run_best_sets(args: argparse.Namespace) -> int:
             "background": "isolated", "package_version": biteband_sim.__version__})
         write_text_atomic(args.out, json.dumps(payload, indent=1) + "\n")
     except BitebandError as exc:
-        return _fail(exc)
+        return fail(exc)
     for food, entry in payload["foods"].items():
         print(f"{food:12s} best set {', '.join(entry['best_set'])} (top {entry['top']} "
               f"{entry['top_rate']:.2f}, Wilson low {entry['wilson_low']:.2f})")
