@@ -26,6 +26,7 @@ from biteband_sim.dataset.layout import ChunkId
 from biteband_sim.dataset.rows import depth_to_mm, make_row
 from biteband_sim.dataset.units import ChunkPlan, WorkUnit
 from biteband_sim.errors import BitebandError
+from biteband_sim.primitives.types import Outcome
 
 
 class NondeterministicContext(BitebandError, RuntimeError):
@@ -114,7 +115,7 @@ class ChunkSummary:
     rows: int
     attempts: int
     wall_time_s: float
-    outcomes: dict[str, int] = field(default_factory=dict)
+    outcomes: dict[Outcome, int] = field(default_factory=dict)
 
 
 def collect_chunk(job: ChunkJob) -> ChunkSummary:
@@ -131,4 +132,4 @@ def collect_chunk(job: ChunkJob) -> ChunkSummary:
     per_unit = len(ACTIONS) if job.all_actions else 1
     return ChunkSummary(job.plan.chunk, len(rows), len(rows) * per_unit,
                         float(sum(r["wall_time_s"] for r in rows)),
-                        dict(Counter(r["outcome"] for r in rows)))
+                        dict(Counter(Outcome(r["outcome"]) for r in rows)))

@@ -31,6 +31,7 @@ from biteband_sim.dataset.names import BACKGROUNDS, N_ACTIONS
 from biteband_sim.dataset.units import CHUNK_UNITS, plan_chunks
 from biteband_sim.errors import ConfigError, InvalidChoice, OutputPathError
 from biteband_sim.foods import FOOD_NAMES
+from biteband_sim.primitives.types import Outcome
 
 LOCK_FILE = ".collect.lock"
 
@@ -107,14 +108,15 @@ class CollectReport:
     chunks: int
     wall_time_s: float
     workers: int
-    outcomes: dict[str, int] = field(default_factory=dict)
+    outcomes: dict[Outcome, int] = field(default_factory=dict)
 
     @property
     def attempts_per_s(self) -> float:
         return self.attempts / self.wall_time_s if self.wall_time_s > 0 else 0.0
 
     def to_json_dict(self) -> dict[str, Any]:
-        return {**dataclasses.asdict(self), "attempts_per_s": self.attempts_per_s}
+        return {**dataclasses.asdict(self), "attempts_per_s": self.attempts_per_s,
+                "outcomes": {o.value: n for o, n in self.outcomes.items()}}
 
 
 def new_manifest(config: CollectConfig, attempt_config: Any) -> Manifest:
@@ -216,7 +218,7 @@ def collect(root: str | Path, config: CollectConfig, attempt_config: Any = None,
             collect_chunk, jobs, workers, desc=f"collect ({len(jobs)} chunks)", progress=progress,
             unit="chunk")
     collected = sum(s.rows for s in summaries)
-    outcomes: Counter[str] = Counter()
+    outcomes: Counter[Outcome] = Counter()
     for s in summaries:
         outcomes.update(s.outcomes)
     return CollectReport(

@@ -7,8 +7,9 @@ from typing import Any
 from biteband_sim.dataset.names import ACTION_NAMES, BACKGROUNDS
 from biteband_sim.dataset.reader import AttemptDataset
 from biteband_sim.foods import FOOD_NAMES
+from biteband_sim.primitives.types import Outcome
 
-OUTCOMES = ("success", "failure", "discarded")
+OUTCOMES: tuple[str, ...] = tuple(o.value for o in Outcome)  # as the table's column holds them
 
 
 def _counts(values: Any, order: tuple[str, ...]) -> dict[str, int]:

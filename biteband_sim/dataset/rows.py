@@ -11,9 +11,9 @@ import numpy as np
 from biteband_sim.dataset.names import DEPTH_MM_PER_M, MAX_DEPTH_MM, N_ACTIONS
 from biteband_sim.dataset.units import LOGGING_PROPENSITY, WorkUnit
 from biteband_sim.perception.context import PerceivedContext
+from biteband_sim.primitives.types import Outcome
 
-DISCARDED = "discarded"
-_LOSS = {"success": 0.0, "failure": 1.0, DISCARDED: math.nan}
+_LOSS = {Outcome.SUCCESS: 0.0, Outcome.FAILURE: 1.0, Outcome.DISCARDED: math.nan}
 
 
 class RecordLike(Protocol):
@@ -21,7 +21,7 @@ class RecordLike(Protocol):
 
     action: str
     action_id: int
-    outcome: str
+    outcome: Outcome
     reason: str
     tines_touched: int
     tines_pierced: int
@@ -30,15 +30,15 @@ class RecordLike(Protocol):
     sim_time_s: float
 
 
-def loss_of(outcome: str) -> float:
+def loss_of(outcome: Outcome) -> float:
     """The paper's binary loss: 0 success, 1 failure, NaN for a discarded attempt.
 
     Raises:
-        ValueError: an outcome that is none of the three.
+        ValueError: an outcome that is none of the three (its string is accepted).
     """
     try:
-        return _LOSS[outcome]
-    except KeyError:
+        return _LOSS[Outcome(outcome)]
+    except ValueError:
         raise ValueError(f"unknown outcome {outcome!r}; valid: {', '.join(_LOSS)}") from None
 
 
@@ -52,13 +52,15 @@ def depth_to_mm(depth_m: np.ndarray) -> np.ndarray:
 def make_row(unit: WorkUnit, ctx: PerceivedContext, record: RecordLike, wall_time_s: float,
              config_hash: str, full: Sequence[RecordLike] | None = None) -> dict[str, Any]:
     """The row of ``columns.schema`` for one unit; ``full``: the six records, by action id,
-    of an ``--all-actions`` unit (``full[unit.action_id]`` is ``record``)."""
+    of an ``--all-actions`` unit (``full[unit.action_id]`` is ``record``). Outcomes are
+    written as their strings."""
+    outcome = Outcome(record.outcome)
     row: dict[str, Any] = {
         "row_id": unit.row_id, "food": unit.food, "background": unit.background,
         "unit": unit.k, "seed": unit.seed, "action": record.action,
         "action_id": int(record.action_id), "propensity": LOGGING_PROPENSITY,
-        "loss": loss_of(record.outcome), "outcome": record.outcome, "reason": record.reason,
-        "discarded": record.outcome == DISCARDED, "detected": bool(ctx.detected),
+        "loss": loss_of(outcome), "outcome": outcome.value, "reason": record.reason,
+        "discarded": outcome is Outcome.DISCARDED, "detected": bool(ctx.detected),
         "tines_touched": int(record.tines_touched), "tines_pierced": int(record.tines_pierced),
         "peak_force_n": float(record.peak_force_n), "food_mass_kg": float(record.food_mass_kg),
         "sim_time_s": float(record.sim_time_s), "box_px": [int(v) for v in ctx.box_px],
@@ -70,6 +72,6 @@ def make_row(unit: WorkUnit, ctx: PerceivedContext, record: RecordLike, wall_tim
         if len(full) != N_ACTIONS or any(r.action_id != a for a, r in enumerate(full)):
             raise ValueError("full must hold the six records in action-id order")
         row["full_loss"] = [loss_of(r.outcome) for r in full]
-        row["full_outcome"] = [r.outcome for r in full]
+        row["full_outcome"] = [Outcome(r.outcome).value for r in full]
         row["full_reason"] = [r.reason for r in full]
     return row

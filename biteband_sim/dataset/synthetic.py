@@ -27,6 +27,7 @@ from biteband_sim.dataset.rows import depth_to_mm, make_row
 from biteband_sim.dataset.units import WorkUnit
 from biteband_sim.errors import ConfigError
 from biteband_sim.foods import FOOD_NAMES
+from biteband_sim.primitives.types import Outcome
 
 _PLATE_RGB = np.array([200, 200, 195], dtype=np.float64)
 _PLATE_DEPTH_M = 0.30
@@ -85,8 +86,8 @@ def write_synthetic(root: str | Path, foods: Sequence[str] = FOOD_NAMES[:3],
                     discarded = rng.random(N_ACTIONS) < _DISCARD_RATE
                     records = [SimpleNamespace(
                         action=a.name, action_id=a.action_id,
-                        outcome="discarded" if discarded[a.action_id] else
-                        ("success" if success[a.action_id] else "failure"),
+                        outcome=Outcome.DISCARDED if discarded[a.action_id] else
+                        (Outcome.SUCCESS if success[a.action_id] else Outcome.FAILURE),
                         reason="synthetic", tines_touched=4, tines_pierced=4,
                         peak_force_n=10.0, food_mass_kg=0.01, sim_time_s=0.0) for a in ACTIONS]
                     ctx = SimpleNamespace(detected=True, box_px=(248, 108, 392, 252),

@@ -17,6 +17,7 @@ from biteband_sim.backgrounds import BACKGROUNDS
 from biteband_sim.calibration import load_real_rates
 from biteband_sim.errors import ConfigError
 from biteband_sim.evaluation.noise_floor import Floor, RealCell, perfect_simulator_floor
+from biteband_sim.primitives.types import Outcome
 
 
 @dataclass(frozen=True)
@@ -41,7 +42,7 @@ def background_cells(table: Any, background: str) -> list[RealCell]:
     real = load_real_rates((background,))
     rows = table[(table["background"] == background) & ~table["discarded"].astype(bool)]
     counted = rows.groupby(["food", "action"]).size()
-    successes = rows[rows["outcome"] == "success"].groupby(["food", "action"]).size()
+    successes = rows[rows["outcome"] == Outcome.SUCCESS.value].groupby(["food", "action"]).size()
     cells = []
     for (food, action), n_sim in counted.items():
         n_real = real.trials.get(food, {}).get(action, 0)

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from biteband_sim.errors import ConfigError
+from biteband_sim.primitives.types import Outcome
 
 TABLE_KEYS = ("rates", "outcomes", "real", "real_backgrounds")
 
@@ -154,13 +155,13 @@ def compare_tables(base: dict[str, Any], new: dict[str, Any]) -> Comparison:
             n = n_out.get(food, {}).get(action)
             if n is None:
                 continue
-            b_counted = b["success"] + b["failure"]
-            n_counted = n["success"] + n["failure"]
+            b_counted = b[Outcome.SUCCESS] + b[Outcome.FAILURE]
+            n_counted = n[Outcome.SUCCESS] + n[Outcome.FAILURE]
             cells.append(CellChange(
-                food=food, action=action, base_successes=b["success"], base_counted=b_counted,
-                new_successes=n["success"], new_counted=n_counted,
+                food=food, action=action, base_successes=b[Outcome.SUCCESS], base_counted=b_counted,
+                new_successes=n[Outcome.SUCCESS], new_counted=n_counted,
                 real=real.get(food, {}).get(action),
-                p_value=fisher_exact_p(b["success"], b_counted, n["success"], n_counted)))
+                p_value=fisher_exact_p(b[Outcome.SUCCESS], b_counted, n[Outcome.SUCCESS], n_counted)))
     if not cells:
         raise ConfigError("the two tables share no food x strategy cell")
     b_cfg, n_cfg = base.get("config", {}), new.get("config", {})

@@ -29,6 +29,7 @@ from biteband_sim.actions import ACTION_NAMES
 from biteband_sim.errors import ConfigError
 from biteband_sim.evaluation.compare import fisher_exact_p
 from biteband_sim.evaluation.proportions import wilson_interval
+from biteband_sim.primitives.types import Outcome
 
 PRIORS = {"jeffreys": 0.5, "uniform": 1.0}
 
@@ -151,11 +152,11 @@ def cells_with_real_data(doc: dict[str, Any]) -> list[RealCell]:
             out = doc["outcomes"].get(food, {}).get(action)
             if out is None:
                 continue
-            counted = out["success"] + out["failure"]
+            counted = out[Outcome.SUCCESS] + out[Outcome.FAILURE]
             n = int(doc["real_trials"][food][action])
             if counted == 0 or n == 0:
                 continue
-            cells.append(RealCell(food, action, int(round(rate * n)), n, int(out["success"]),
+            cells.append(RealCell(food, action, int(round(rate * n)), n, int(out[Outcome.SUCCESS]),
                                   counted))
     return cells
 

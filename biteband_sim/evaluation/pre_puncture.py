@@ -29,6 +29,7 @@ import numpy as np
 
 from biteband_sim.actions import ACTIONS
 from biteband_sim.evaluation.trials import TrialSpec
+from biteband_sim.primitives.types import Outcome
 from biteband_sim.runner.simulator import AttemptConfig, AttemptRecord, Simulator
 
 SLIDING_USE = 0.99  # support friction use at which an item counts as sliding on its support
@@ -46,7 +47,7 @@ class PrePuncture:
     horizontal_share: float | None  # None: no tine force
     support_friction_use: float
     tilt_rad: float
-    outcome: str
+    outcome: Outcome
     reason: str
 
 
@@ -123,7 +124,7 @@ class PrePunctureProbe:
         ms = 1000.0 * (t1 - t0) if t0 is not None and t1 is not None else None
         return PrePuncture(t0 is not None, t1 is not None, ms, 1000.0 * self.item_travel_m,
                            self.peak_tine_force_n, self.peak_share, self.support_friction_use,
-                           tilt_rad, record.outcome, record.reason)
+                           tilt_rad, Outcome(record.outcome), record.reason)
 
 
 def probe_trial(spec: TrialSpec, config: AttemptConfig | None = None) -> PrePuncture:
@@ -145,7 +146,7 @@ def summarize(results: list[PrePuncture]) -> dict[str, object]:
     the counted (not discarded) attempts."""
     touched = [r for r in results if r.touched]
     pierced = [r for r in touched if r.pierced]
-    counted = [r for r in results if r.outcome != "discarded"]
+    counted = [r for r in results if r.outcome is not Outcome.DISCARDED]
     shares = [r.horizontal_share for r in touched if r.horizontal_share is not None]
     return {
         "attempts": len(results),
@@ -159,7 +160,7 @@ def summarize(results: list[PrePuncture]) -> dict[str, object]:
         "tan_tilt": math.tan(results[0].tilt_rad) if results else None,
         "slid_before_puncture": (sum(r.support_friction_use >= SLIDING_USE for r in touched)
                                  / len(touched)) if touched else None,
-        "success_rate": (sum(r.outcome == "success" for r in counted) / len(counted))
+        "success_rate": (sum(r.outcome is Outcome.SUCCESS for r in counted) / len(counted))
         if counted else None,
     }
 

@@ -18,6 +18,7 @@ import numpy as np
 from biteband_sim.actions import ACTIONS, N_ACTIONS
 from biteband_sim.errors import ConfigError
 from biteband_sim.foods import FOOD_NAMES
+from biteband_sim.primitives.types import Outcome
 from biteband_sim.runner.simulator import AttemptConfig, Simulator
 from biteband_sim.scene.background import check_background, depth_below_dome_m, in_leaf_frame
 from biteband_sim.scene.environment import PLATE_WELL_RADIUS_M
@@ -56,7 +57,7 @@ class StressResult:
     action: str
     seed: int
     background: str = "isolated"
-    outcome: str = ""
+    outcome: Outcome | None = None  # None: the attempt crashed
     reason: str = ""
     non_finite: bool = False
     warnings: dict[str, int] = field(default_factory=dict)
@@ -64,6 +65,12 @@ class StressResult:
     tines_in_plate: bool = False
     max_tip_depth_m: float = 0.0
     crash: str | None = None
+
+    def to_json_dict(self) -> dict[str, object]:
+        """JSON-ready fields; the outcome as its string ("" for a crash)."""
+        out = asdict(self)
+        out["outcome"] = "" if self.outcome is None else self.outcome.value
+        return out
 
 
 class _Monitor:
@@ -147,7 +154,7 @@ def _one(args: tuple[int, int, tuple[str, ...], tuple[str, ...]]) -> StressResul
         sim = Simulator(food, seed, AttemptConfig(aim_noise_m=STRESS_AIM_NOISE_M), background)
         monitor = _Monitor(sim)
         record = sim.attempt(action, recorder=monitor)
-        res.outcome, res.reason = record.outcome, record.reason
+        res.outcome, res.reason = Outcome(record.outcome), record.reason
         res.non_finite = monitor.non_finite
         res.item_tunnelled = monitor.item_tunnelled
         res.tines_in_plate = monitor.tines_in_plate
@@ -163,12 +170,12 @@ def run_stress(config: StressConfig, progress: bool = True) -> dict[str, object]
     results = map_trials(_one, [(i, config.seed, config.foods, config.backgrounds)
                                 for i in range(config.attempts)],
                          config.workers, "stress", progress)
-    bad = [asdict(r) for r in results if r.crash or r.non_finite or r.warnings
+    bad = [r.to_json_dict() for r in results if r.crash or r.non_finite or r.warnings
            or r.item_tunnelled or r.tines_in_plate or not r.reason]
     outcomes: dict[str, int] = {}
     by_background: dict[str, dict[str, int]] = {b: {} for b in config.backgrounds}
     for r in results:
-        key = r.outcome or "crash"
+        key = "crash" if r.outcome is None else r.outcome.value
         outcomes[key] = outcomes.get(key, 0) + 1
         counts = by_background[r.background]
         counts[key] = counts.get(key, 0) + 1

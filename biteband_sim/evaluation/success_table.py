@@ -24,10 +24,11 @@ from biteband_sim.errors import ConfigError, InvalidChoice
 from biteband_sim.evaluation.proportions import wilson_interval
 from biteband_sim.evaluation.trials import TrialSpec, run_trial
 from biteband_sim.foods import FOOD_NAMES
+from biteband_sim.primitives.types import Outcome
 from biteband_sim.seed import check_seed
 from biteband_sim.worker_pool import map_trials
 
-OUTCOMES = ("success", "failure", "discarded")
+OUTCOMES: tuple[Outcome, ...] = tuple(Outcome)  # success, failure, discarded: the JSON's key order
 
 
 @dataclass(frozen=True)
@@ -66,15 +67,15 @@ class TableConfig:
 @dataclass
 class SuccessTable:
     config: TableConfig
-    counts: dict[str, dict[str, dict[str, int]]]
+    counts: dict[str, dict[str, dict[Outcome, int]]]  # food -> action -> outcome -> attempts
     reasons: dict[str, dict[str, dict[str, int]]]
     real: dict[str, dict[str, float]] = field(default_factory=dict)
     real_trials: dict[str, dict[str, int]] = field(default_factory=dict)
 
     def rate(self, food: str, action: str) -> float | None:
         c = self.counts[food][action]
-        n = c["success"] + c["failure"]
-        return None if n == 0 else c["success"] / n
+        n = c[Outcome.SUCCESS] + c[Outcome.FAILURE]
+        return None if n == 0 else c[Outcome.SUCCESS] / n
 
     @property
     def rates(self) -> dict[str, dict[str, float | None]]:
@@ -104,10 +105,11 @@ class SuccessTable:
         return {
             "config": asdict(self.config),
             "rates": self.rates,
-            "counts": {f: {a: c["success"] + c["failure"] for a, c in row.items()}
+            "counts": {f: {a: c[Outcome.SUCCESS] + c[Outcome.FAILURE] for a, c in row.items()}
                        for f, row in self.counts.items()},
-            "outcomes": self.counts,
-            "discarded": {f: {a: c["discarded"] for a, c in row.items()}
+            "outcomes": {f: {a: {o.value: n for o, n in c.items()} for a, c in row.items()}
+                         for f, row in self.counts.items()},
+            "discarded": {f: {a: c[Outcome.DISCARDED] for a, c in row.items()}
                           for f, row in self.counts.items()},
             "reasons": self.reasons,
             "real": self.real,
@@ -119,9 +121,9 @@ class SuccessTable:
         }
 
 
-def _outcome_and_reason(spec: TrialSpec) -> tuple[str, str]:
+def _outcome_and_reason(spec: TrialSpec) -> tuple[Outcome, str]:
     record = run_trial(spec)
-    return record.outcome, record.reason
+    return Outcome(record.outcome), record.reason
 
 
 def run_success_table(config: TableConfig, progress: bool = True,
@@ -158,7 +160,8 @@ def format_table(table: SuccessTable) -> str:
             real = table.real.get(f, {}).get(a)
             sim = "  -  " if r is None else f"{r:.2f}"
             real_s = "" if real is None else f"|{real:.2f}"
-            cells.append(f"{sim}({c['success'] + c['failure']},{c['discarded']}){real_s:>6}"
+            cells.append(f"{sim}({c[Outcome.SUCCESS] + c[Outcome.FAILURE]},{c[Outcome.DISCARDED]})"
+                         f"{real_s:>6}"
                          .rjust(17))
         agree = table.best_agrees(f)
         lines.append(f"{f:14s}" + "".join(cells) + f"   {'' if agree is None else agree}")

@@ -29,6 +29,7 @@ from biteband_sim.dataset.manifest import Manifest, write_manifest
 from biteband_sim.dataset.names import BACKGROUNDS, CROP_SIZE_PX
 from biteband_sim.errors import ConfigError
 from biteband_sim.foods import FOOD_NAMES, get_food
+from biteband_sim.primitives.types import Outcome
 
 PLATE_DEPTH_M = 0.335  # camera-to-plate distance [m], as in the simulator's view (model.py)
 _DISCARD_PROBABILITY = 0.03
@@ -99,7 +100,10 @@ def draw_crop(food: str, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarr
 
 
 def _outcome(loss: float) -> str:
-    return "discarded" if np.isnan(loss) else ("success" if loss == 0.0 else "failure")
+    """The table's outcome string of a drawn loss (NaN: discarded)."""
+    outcome = Outcome.DISCARDED if np.isnan(loss) else (
+        Outcome.SUCCESS if loss == 0.0 else Outcome.FAILURE)
+    return outcome.value
 
 
 def write_synthetic_dataset(root: str | Path, config: SyntheticDatasetConfig) -> Path:

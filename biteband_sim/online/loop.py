@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
@@ -23,6 +23,7 @@ from biteband_sim.bandit import Policy
 from biteband_sim.errors import ConfigError
 from biteband_sim.online.learners import learner_estimates
 from biteband_sim.online.worlds import FoodWorlds
+from biteband_sim.primitives.types import Outcome
 
 SUCCESS_LOSS = 0.0
 FAILURE_LOSS = 1.0
@@ -54,7 +55,7 @@ class AttemptRow:
     action_name: str
     probs: tuple[float, ...]
     loss: float | None  # None for a discarded try
-    outcome: str
+    outcome: Outcome
     reason: str
     tines_touched: int
     replaced: str  # why the item was replaced after this try ("" if it stays)
@@ -63,6 +64,12 @@ class AttemptRow:
     cost_lower_bounds: tuple[float, ...] | None  # LinUCB only
     world_seed: int
     wall_time_s: float
+
+    def to_row(self) -> dict[str, Any]:
+        """The row as ``attempts.parquet`` stores it (the outcome as its string)."""
+        row = asdict(self)
+        row["outcome"] = self.outcome.value
+        return row
 
 
 @dataclass
@@ -129,16 +136,17 @@ def run_online(policy: Policy, featurize: Featurize, worlds: FoodWorlds, schedul
             raise
         if rec_handle is not None:
             recorder.close(rec_handle, failed=False)
-        is_counted = record.outcome != "discarded"
+        outcome = Outcome(record.outcome)
+        is_counted = outcome is not Outcome.DISCARDED
         loss = None
         if is_counted:
-            loss = SUCCESS_LOSS if record.outcome == "success" else FAILURE_LOSS
+            loss = SUCCESS_LOSS if outcome is Outcome.SUCCESS else FAILURE_LOSS
             policy.learn(phi, action, loss, float(probs[action]))
         replaced = worlds.after_attempt(food, record)
         log.rows.append(AttemptRow(
             step=step, counted_step=counted if is_counted else -1, counted=is_counted,
             food=food, item=item, action=action, action_name=ACTIONS[action].name,
-            probs=tuple(float(p) for p in probs), loss=loss, outcome=record.outcome,
+            probs=tuple(float(p) for p in probs), loss=loss, outcome=outcome,
             reason=record.reason, tines_touched=int(record.tines_touched), replaced=replaced,
             features_checksum=digest(phi),
             cost_estimates=tuple(float(e) for e in estimates),

@@ -9,7 +9,7 @@ process or the number of workers.
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any
 
 from biteband_sim.online.config import ExperimentConfig
@@ -78,6 +78,6 @@ def run_trial(job: TrialJob) -> TrialResult:
         log = run_online(policy, featurizer.featurize, worlds, cfg.schedule, cfg.max_tries, hook)
     finally:
         worlds.close()
-    rows = [{"learner": job.learner, "seed": job.seed_index, **asdict(r)} for r in log.rows]
+    rows = [{"learner": job.learner, "seed": job.seed_index, **r.to_row()} for r in log.rows]
     return TrialResult(job.learner, job.seed_index, rows, log.completed, log.stop_reason,
                        n_pretrain, round(time.perf_counter() - wall0, 3))

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from biteband_sim.online.seeding import world_seed
+from biteband_sim.primitives.types import Outcome
 
 # Why an item was replaced after an attempt (the ``replaced`` column of the attempts table).
 REPLACED_SUCCESS = "success"
@@ -72,14 +73,15 @@ class FoodWorlds:
         """Account for ``record`` (an ``AttemptRecord``); returns why the item is replaced
         ('' when it stays)."""
         state = self._states[food]
-        if record.outcome == "discarded":
+        outcome = Outcome(record.outcome)
+        if outcome is Outcome.DISCARDED:
             state.discards_in_a_row += 1
         else:
             state.discards_in_a_row = 0
         if record.item_replaced:
             state.item_index += 1
             state.discards_in_a_row = 0
-            return REPLACED_SUCCESS if record.outcome == "success" else REPLACED_LEFT_PLATE
+            return REPLACED_SUCCESS if outcome is Outcome.SUCCESS else REPLACED_LEFT_PLATE
         if state.discards_in_a_row >= self.stuck_discards:
             state.sim.close()
             state.generation += 1

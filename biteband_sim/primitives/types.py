@@ -27,8 +27,12 @@ class Phase(enum.Enum):
     DONE = "done"
 
 
-class Outcome(enum.Enum):
-    """Attempt outcome as defined in the paper (Section IV-B)."""
+class Outcome(enum.StrEnum):
+    """Attempt outcome as defined in the paper (Section IV-B).
+
+    The in-memory outcome everywhere. Its value is the string written to disk (JSON, Parquet);
+    ``Outcome(text)`` reads it back. A ``StrEnum``, so it formats and serialises as that string.
+    """
 
     SUCCESS = "success"  # item still on the fork hold_s after it left the plate
     FAILURE = "failure"  # >= 2 tines touched the item, but it was not picked up or fell

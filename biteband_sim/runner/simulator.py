@@ -107,7 +107,7 @@ class AttemptRecord:
     action_id: int
     seed: int
     attempt_index: int
-    outcome: str
+    outcome: Outcome  # a string (its value) is accepted and converted
     reason: str
     tines_touched: int
     tines_pierced: int
@@ -121,8 +121,14 @@ class AttemptRecord:
     item_split: bool = False  # the item is split along a tine row (now or in an earlier attempt)
     background: str = "isolated"
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "outcome", Outcome(self.outcome))
+
     def to_json_dict(self) -> dict[str, object]:
-        return asdict(self)
+        """The record as JSON-ready values; the outcome as its string."""
+        out = asdict(self)
+        out["outcome"] = self.outcome.value
+        return out
 
 
 class Recorder(Protocol):

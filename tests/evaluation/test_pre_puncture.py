@@ -6,6 +6,7 @@ from biteband_sim.actions import parse_action
 from biteband_sim.evaluation.pre_puncture import (
     SLIDING_USE, PrePuncture, PrePunctureProbe, probe_trial, summarize)
 from biteband_sim.evaluation.trials import TrialSpec, run_trial
+from biteband_sim.primitives.types import Outcome
 from biteband_sim.runner.simulator import Simulator
 
 
@@ -30,7 +31,7 @@ def test_a_pierced_item_shows_the_time_and_force_of_its_first_puncture():
     sim = Simulator("cantaloupe", sim_spec.seed)
     assert r.peak_tine_force_n > 4 * sim.skewer.material.puncture_force_n
     assert r.horizontal_share is not None and 0.0 <= r.horizontal_share < 1.0
-    assert r.tilt_rad == 0.0 and r.outcome == "success"
+    assert r.tilt_rad == 0.0 and r.outcome is Outcome.SUCCESS
 
 
 def test_a_grape_pushed_by_tilted_tines_is_seen_sliding_away_unpierced():
@@ -43,18 +44,18 @@ def test_a_grape_pushed_by_tilted_tines_is_seen_sliding_away_unpierced():
 
 
 def _r(touched=True, pierced=True, ms=2.0, travel=0.1, peak=10.0, share=0.2, use=0.5,
-       outcome="success"):
+       outcome=Outcome.SUCCESS):
     return PrePuncture(touched, pierced, ms if pierced else None, travel, peak, share, use, 0.4,
-                       outcome, "held" if outcome == "success" else "not_pierced")
+                       outcome, "held" if outcome is Outcome.SUCCESS else "not_pierced")
 
 
 def test_summarize_takes_medians_over_touched_attempts_and_rates_over_counted_ones():
     cell = summarize([
         _r(ms=2.0, travel=0.0, peak=10.0, share=0.1),
         _r(ms=6.0, travel=0.2, peak=20.0, share=0.3),
-        _r(pierced=False, travel=5.0, peak=0.2, share=1.0, use=1.0, outcome="failure"),
+        _r(pierced=False, travel=5.0, peak=0.2, share=1.0, use=1.0, outcome=Outcome.FAILURE),
         _r(touched=False, pierced=False, travel=0.0, peak=0.0, share=None, use=0.0,
-           outcome="discarded"),
+           outcome=Outcome.DISCARDED),
     ])
     assert cell["attempts"] == 4 and cell["touched"] == 3 and cell["pierced"] == 2
     assert cell["touch_to_puncture_ms"] == 4.0  # over the two pierced attempts
@@ -63,6 +64,6 @@ def test_summarize_takes_medians_over_touched_attempts_and_rates_over_counted_on
     assert cell["tan_tilt"] == pytest.approx(math.tan(0.4))
     assert cell["slid_before_puncture"] == pytest.approx(1 / 3)
     assert cell["success_rate"] == pytest.approx(2 / 3)  # the discarded attempt is not counted
-    empty = summarize([_r(touched=False, pierced=False, share=None, outcome="discarded")])
+    empty = summarize([_r(touched=False, pierced=False, share=None, outcome=Outcome.DISCARDED)])
     assert empty["touched"] == 0 and empty["item_travel_mm"] is None
     assert empty["slid_before_puncture"] is None and empty["success_rate"] is None
