@@ -212,6 +212,22 @@ def test_no_import_cycle_between_modules():
     assert not report, "\n".join(report)
 
 
+def _defines_all(init: Path) -> bool:
+    tree = ast.parse(init.read_text(encoding="utf-8"))
+    return any(isinstance(node, (ast.Assign, ast.AnnAssign)) and "__all__" in
+               {t.id for t in (node.targets if isinstance(node, ast.Assign) else [node.target])
+                if isinstance(t, ast.Name)} for node in tree.body)
+
+
+def test_every_subpackage_has_a_public_surface():
+    """Each subpackage's ``__init__.py`` sets ``__all__``: what a newcomer may import from it."""
+    packages = sorted(d for d in PACKAGE_DIR.iterdir()
+                      if d.is_dir() and any(d.glob("*.py")) and d.name != "__pycache__")
+    lacking = [p.name for p in packages if not (p / "__init__.py").is_file()
+               or not _defines_all(p / "__init__.py")]
+    assert not lacking, f"subpackages without an __init__.py that sets __all__: {', '.join(lacking)}"
+
+
 # ------------------------------------------------------------------ the checker checks itself
 
 

@@ -14,8 +14,7 @@ CLI's parser, say) does not import torch.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from biteband_sim._lazy import lazy_exports
 
 _EXPORTS = {
     "FeaturizerError": "biteband_sim.features.errors",
@@ -36,9 +35,4 @@ _EXPORTS = {
 }
 
 __all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str) -> Any:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(importlib.import_module(_EXPORTS[name]), name)
+__getattr__ = lazy_exports(__name__, _EXPORTS)

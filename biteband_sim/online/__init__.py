@@ -16,8 +16,7 @@ CLI parser does not import MuJoCo or torch.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from biteband_sim._lazy import lazy_exports
 
 _EXPORTS = {
     "ExperimentConfig": "biteband_sim.online.config",
@@ -42,9 +41,4 @@ _EXPORTS = {
 }
 
 __all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str) -> Any:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(importlib.import_module(_EXPORTS[name]), name)
+__getattr__ = lazy_exports(__name__, _EXPORTS)
