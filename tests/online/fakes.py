@@ -6,10 +6,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from biteband_sim.primitives.types import Outcome
+
 
 @dataclass
 class FakeRecord:
-    outcome: str
+    outcome: Outcome
     reason: str
     tines_touched: int
     item_replaced: bool
@@ -43,10 +45,10 @@ class FakeSim:
         code = self.script[self.food][self.tries % len(self.script[self.food])]
         self.tries += 1
         self.actions.append(action.action_id)
-        outcome = {"s": "success", "f": "failure", "d": "discarded"}[code]
-        if outcome == "success":
+        outcome = {"s": Outcome.SUCCESS, "f": Outcome.FAILURE, "d": Outcome.DISCARDED}[code]
+        if outcome is Outcome.SUCCESS:
             self._pending = True
-        return FakeRecord(outcome, outcome, 0 if code == "d" else 4, outcome == "success")
+        return FakeRecord(outcome, outcome.value, 0 if code == "d" else 4, outcome is Outcome.SUCCESS)
 
     def close(self) -> None:
         self.closed = True

@@ -5,6 +5,7 @@ from biteband_sim.errors import ConfigError
 from biteband_sim.online.learners import LearnerParams, make_policy
 from biteband_sim.online.loop import run_online
 from biteband_sim.online.worlds import REPLACED_STUCK, REPLACED_SUCCESS, FoodWorlds
+from biteband_sim.primitives.types import Outcome
 
 from .fakes import FakeSim, featurize
 
@@ -27,7 +28,9 @@ def test_discarded_tries_are_logged_but_neither_counted_nor_learned():
     worlds, _ = _worlds({"apple": "dsf", "banana": "s"})
     policy = _policy()
     log = run_online(policy, featurize, worlds, ["apple", "banana", "apple"], max_tries=9)
-    assert [r.outcome for r in log.rows] == ["discarded", "success", "success", "failure"]
+    S, F, D = Outcome.SUCCESS, Outcome.FAILURE, Outcome.DISCARDED
+    assert [r.outcome for r in log.rows] == [D, S, S, F]
+    assert all(type(r.outcome) is Outcome for r in log.rows)
     assert [r.food for r in log.rows] == ["apple", "apple", "banana", "apple"]
     assert [r.counted_step for r in log.rows] == [-1, 0, 1, 2]
     assert log.rows[0].loss is None and [r.loss for r in log.counted_rows] == [0.0, 0.0, 1.0]
@@ -60,7 +63,7 @@ def test_a_stuck_item_is_re_placed_on_a_fresh_world():
 
     worlds = FoodWorlds(seed=0, seed_index=0, stuck_discards=2, make_sim=make)
     log = run_online(_policy(), featurize, worlds, ["apple"], max_tries=5)
-    assert [r.outcome for r in log.rows] == ["discarded", "discarded", "success"]
+    assert [r.outcome for r in log.rows] == [Outcome.DISCARDED, Outcome.DISCARDED, Outcome.SUCCESS]
     assert [r.replaced for r in log.rows] == ["", REPLACED_STUCK, REPLACED_SUCCESS]
     assert len(sims) == 2 and sims[0].closed
     assert log.rows[0].world_seed != log.rows[2].world_seed  # the fresh world has its own seed
