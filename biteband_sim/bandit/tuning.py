@@ -21,7 +21,6 @@ Results are the same for any number of workers.
 from __future__ import annotations
 
 import math
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -39,6 +38,7 @@ from biteband_sim.bandit.run import run_policy
 from biteband_sim.bandit.stats import mean_ci95
 from biteband_sim.bandit.warm_start import warm_start
 from biteband_sim.errors import ConfigError, InvalidChoice
+from biteband_sim.worker_pool import map_trials
 
 PARAMS: tuple[str, ...] = ("lambda", "epsilon", "alpha", "dim")
 DEFAULT_VALUES: dict[str, tuple[float, ...]] = {
@@ -235,11 +235,7 @@ def run_sweep(dataset: LoggedDataset, config: SweepConfig, workers: int = 1) -> 
         seen = dataset.with_features(X).subset(~pool_mask) if config.warm_start else None
         for si in range(config.seeds):
             jobs.append(_Job(config, vi, si, X, pool_mask, costs, binary, seen, setting))
-    if workers == 1:
-        outputs = [_run_job(j) for j in jobs]
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            outputs = list(pool.map(_run_job, jobs))
+    outputs = map_trials(_run_job, jobs, workers, "tune", progress=False, unit="run")
     result = SweepResult(config, dataset.source, "full" if binary else "dr", int(costs.shape[0]))
     for vi, value in enumerate(config.values):
         mine = sorted((o for o in outputs if o["vi"] == vi), key=lambda o: o["si"])
