@@ -1,8 +1,8 @@
 """Run trials in worker processes with a progress bar; results come back in input order.
 
 The one worker pool of the package. It sits in the base layer (it imports only ``errors``), so
-every study (``dataset``, ``evaluation``, ``online``) and the tuning sweep (``bandit.tuning``) use it
-without importing one another.
+the studies (``dataset``, ``evaluation``, ``online``) and the tuning sweep (``bandit.tuning``)
+all use it without importing one another.
 """
 
 from __future__ import annotations
