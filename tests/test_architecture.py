@@ -2,7 +2,8 @@
 
 Every ``import`` / ``from ... import`` statement of every module of ``biteband_sim`` counts:
 module level, inside functions and under ``if TYPE_CHECKING:`` (a deferred or type-only import
-still ties a module to the contract of the one it names). The layer table is read from
+still ties a module to the contract of the one it names), and so does a dict value that is exactly
+a module's name (a lazy package face's table). The layer table is read from
 ``docs/architecture.md``, so the document and the check cannot drift apart.
 """
 
@@ -75,11 +76,17 @@ def imports_of(importer: str) -> Iterator[Import]:
     """Every import of a ``biteband_sim`` module in ``importer``, resolved to a module name.
 
     ``from biteband_sim.a import b`` names ``biteband_sim.a.b`` when that is a module, else
-    ``biteband_sim.a`` (``b`` is an attribute of it).
+    ``biteband_sim.a`` (``b`` is an attribute of it). A dict value that is exactly a module's
+    name counts too: it is how a lazy package face (``_lazy.lazy_exports``) names the modules
+    it imports on first use.
     """
     tree = ast.parse(MODULES[importer].read_text(encoding="utf-8"))
     for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
+        if isinstance(node, ast.Dict):
+            for value in node.values:
+                if isinstance(value, ast.Constant) and value.value in MODULES:
+                    yield Import(importer, value.value, value.lineno)
+        elif isinstance(node, ast.Import):
             for alias in node.names:
                 if alias.name == PACKAGE or alias.name.startswith(PACKAGE + "."):
                     yield Import(importer, alias.name, node.lineno)
@@ -245,6 +252,7 @@ def test_a_cycle_is_found_and_a_chain_is_not():
     ("from .oracle import OracleConfig", "biteband_sim.bandit.oracle"),
     ("def f():\n    from biteband_sim.runner.simulator import Simulator", "biteband_sim.runner.simulator"),
     ("if TYPE_CHECKING:\n    from biteband_sim.foods import FoodItem", "biteband_sim.foods"),
+    ('_EXPORTS = {"Featurizer": "biteband_sim.features.featurize"}', "biteband_sim.features.featurize"),
 ])
 def test_imports_are_resolved_to_modules(tmp_path, monkeypatch, statement, target):
     source = tmp_path / "probe.py"
