@@ -2,7 +2,8 @@
 
 ``trimesh = lazy_import("trimesh")`` binds a module whose code runs on first attribute access,
 so importing the package (for ``biteband --help``, say) does not pay for trimesh until a mesh
-is actually built.
+is actually built. ``lazy_exports`` does the same for a subpackage's public names: its
+``__init__.py`` lists them, and each module is imported when one of its names is first used.
 """
 
 from __future__ import annotations
@@ -10,7 +11,7 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from types import ModuleType
 from typing import Any
 
@@ -30,7 +31,7 @@ def lazy_import(name: str) -> ModuleType:
     return module
 
 
-def lazy_exports(package: str, exports: dict[str, str]
+def lazy_exports(package: str, exports: Mapping[str, str]
                  ) -> tuple[Callable[[str], Any], Callable[[], list[str]]]:
     """A package's ``__getattr__`` and ``__dir__`` (PEP 562) for a public surface of names
     imported on first use: ``exports`` maps each name to the module that defines it.

@@ -110,7 +110,7 @@ def _replay(logged: Any, truth: np.ndarray, replicates: int, seed: int
     """Replay the uniform logging draw ``replicates`` times: per estimator the sums of
     ``est - truth`` and of its squares (n, K), and how many replicates were used (a draw that
     misses an action has nothing to impute and is skipped)."""
-    from biteband_sim.bandit.dataset import LoggedDataset
+    from biteband_sim.bandit.logged_bites import LoggedDataset
 
     n = truth.shape[0]
     rng = np.random.default_rng(np.random.SeedSequence(seed))

@@ -10,9 +10,10 @@ from __future__ import annotations
 from biteband_sim._lazy import lazy_exports
 
 _EXPORTS: dict[str, str] = {
-    "AttemptConfig": "biteband_sim.runner.simulator",
-    "AttemptRecord": "biteband_sim.runner.simulator",
-    "Recorder": "biteband_sim.runner.simulator",
+    "AttemptConfig": "biteband_sim.runner.attempt",
+    "AttemptRecord": "biteband_sim.runner.attempt",
+    "Recorder": "biteband_sim.runner.recorder",
+    "AttemptWorld": "biteband_sim.runner.world",
     "Simulator": "biteband_sim.runner.simulator",
     "ControlLoop": "biteband_sim.runner.control_loop",
     "SceneObserver": "biteband_sim.runner.observe",

@@ -20,7 +20,8 @@ from biteband_sim.runner.record_hooks import tick_values
 from biteband_sim.runner.wrist_camera import WristRenderer
 
 if TYPE_CHECKING:
-    from biteband_sim.runner.simulator import Recorder, Simulator
+    from biteband_sim.runner.recorder import Recorder
+    from biteband_sim.runner.world import AttemptWorld
 
 # A set-point counts as reached when the tool is this close to it (servo compliance).
 TRACKING_TOLERANCE_M = 0.004
@@ -47,7 +48,7 @@ class ControlLoop:
         t0_s: simulated time the attempt started at [s] (for ``max_sim_s``).
     """
 
-    def __init__(self, sim: Simulator, plan: SkewerPlan, primitive: SkewerPrimitive,
+    def __init__(self, sim: AttemptWorld, plan: SkewerPlan, primitive: SkewerPrimitive,
                  planning_error: str | None, recorder: Recorder | None, t0_s: float) -> None:
         cfg = sim.config
         m, d = sim.model, sim.data

@@ -20,7 +20,7 @@ from biteband_sim.physics.hold_kernel import AXIAL, AXIAL_CAP, LATERAL, LATERAL_
 from biteband_sim.primitives.types import SkewerPlan
 
 if TYPE_CHECKING:
-    from biteband_sim.runner.simulator import Simulator
+    from biteband_sim.runner.world import AttemptWorld
 
 
 def plan_values(plan: SkewerPlan, planning_error: str | None) -> dict[str, object]:
@@ -40,14 +40,14 @@ def plan_values(plan: SkewerPlan, planning_error: str | None) -> dict[str, objec
     }
 
 
-def tick_values(sim: Simulator, q_command_rad: np.ndarray, setpoint_pos_m: np.ndarray,
+def tick_values(sim: AttemptWorld, q_command_rad: np.ndarray, setpoint_pos_m: np.ndarray,
                 target_pos_m: np.ndarray) -> dict[str, object]:
     """One control tick as ``log_tick``'s keywords: joint angles (commanded, measured), the
     tool's set-point, the state machine's target and the tool's actual position, each tine's
     contact state and the hold's last evaluation (None while no tine is inside the item).
 
     Args:
-        sim: the simulator, its data as the tick observes it.
+        sim: the world (a ``Simulator``), its data as the tick observes it.
         q_command_rad: (n_joints,) the servo targets the arm is tracking [rad].
         setpoint_pos_m: (3,) the Cartesian set-point the IK solved for [m], world.
         target_pos_m: (3,) the state machine's target for the tool [m], world.

@@ -20,30 +20,28 @@ item left the plate, a fresh item is sampled when the next attempt starts.
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass, field
-from typing import Protocol
-
+from dataclasses import asdict
 import mujoco
 import numpy as np
 
 from biteband_sim.actions import Action
-from biteband_sim.control.cartesian import MotionLimits
 from biteband_sim.control.force_guard import FT_FILTER_TIME_S, ForceGuard
-from biteband_sim.control.ik import ArmIK, IKConfig
+from biteband_sim.control.ik import ArmIK
 from biteband_sim.errors import ConfigError
 from biteband_sim.foods import get_food
 from biteband_sim.foods.base import FoodItem, FoodType
-from biteband_sim.perception.config import PerceptionConfig
 from biteband_sim.perception.context import PerceivedContext
 from biteband_sim.perception.domain import Domain, apply_domain, sample_domain
 from biteband_sim.physics.hold import add_skewer_weld
 from biteband_sim.physics.skewer import SkewerModel
-from biteband_sim.primitives import MachineState, PrimitiveConfig, SkewerPrimitive, plan_skewer
+from biteband_sim.primitives import MachineState, SkewerPrimitive, plan_skewer
 from biteband_sim.primitives.outcome import planning_failed_reason
 from biteband_sim.primitives.types import AttemptResult, Outcome
+from biteband_sim.runner.attempt import AttemptConfig, AttemptRecord
 from biteband_sim.runner.control_loop import ControlLoop
 from biteband_sim.runner.observe import SceneObserver
 from biteband_sim.runner.reach import check_reachable
+from biteband_sim.runner.recorder import Recorder
 from biteband_sim.runner.record_hooks import plan_values
 from biteband_sim.scene.background import check_background, place_item, sample_layout
 from biteband_sim.scene.compose import Scene, build_scene, compose_scene
@@ -55,87 +53,6 @@ from biteband_sim.seed import check_seed
 VIEW_JOINT_SPEED_RAD_S = 0.6
 VIEW_SETTLE_S = 0.25
 VIEW_POSE_TOLERANCE_RAD = 1e-3
-
-
-@dataclass(frozen=True)
-class AttemptConfig:
-    """Everything an attempt depends on besides food, action and seed.
-
-    Attributes:
-        control_hz: rate of state machine + IK in [Hz]; physics runs at 500 Hz.
-        settle_s: simulated time the world settles before the first attempt in [s].
-        aim_noise_m: std dev of the perceived item centre (xy) in [m] (ground-truth mode).
-        axis_noise_rad: std dev of the perceived major-axis yaw in [rad] (ground-truth mode).
-        ft_noise: add ATI Nano25-level noise to the F/T readings.
-        max_sim_s: hard limit on one attempt's simulated time in [s].
-        image_hz: rate of wrist images in a recording in [Hz].
-        perception: how the item is perceived (default: the wrist camera).
-    """
-
-    control_hz: float = 50.0
-    settle_s: float = 0.3
-    aim_noise_m: float = 0.002
-    axis_noise_rad: float = 0.05
-    ft_noise: bool = True
-    max_sim_s: float = 40.0
-    image_hz: float = 5.0
-    primitive: PrimitiveConfig = field(default_factory=PrimitiveConfig)
-    ik: IKConfig = field(default_factory=IKConfig)
-    motion: MotionLimits = field(default_factory=MotionLimits)
-    perception: PerceptionConfig = field(default_factory=PerceptionConfig)
-
-    def __post_init__(self) -> None:
-        if not 10.0 <= self.control_hz <= 250.0:
-            raise ConfigError(f"control_hz must be in [10, 250], got {self.control_hz}")
-        if self.aim_noise_m < 0 or self.axis_noise_rad < 0:
-            raise ConfigError("aim_noise_m and axis_noise_rad must be >= 0")
-        if not self.max_sim_s > 0 or self.settle_s < 0 or not self.image_hz > 0:
-            raise ConfigError("max_sim_s and image_hz must be > 0, settle_s >= 0")
-
-
-@dataclass(frozen=True)
-class AttemptRecord:
-    """What one attempt produced (the CLI's JSON, plus the physical facts behind it)."""
-
-    food: str
-    action: str
-    action_id: int
-    seed: int
-    attempt_index: int
-    outcome: str
-    reason: str
-    tines_touched: int
-    tines_pierced: int
-    peak_force_n: float
-    food_mass_kg: float
-    hold_force_n: float
-    sim_time_s: float
-    wall_time_s: float
-    physics_steps: int
-    item_replaced: bool
-    item_split: bool = False  # the item is split along a tine row (now or in an earlier attempt)
-    background: str = "isolated"
-
-    def to_json_dict(self) -> dict[str, object]:
-        return asdict(self)
-
-
-class Recorder(Protocol):
-    """What the simulator needs from a recorder (see biteband_sim.recording).
-
-    A recorder with a false ``wants_images`` attribute gets no wrist images (nothing is
-    rendered for it), e.g. a monitor that only checks the state at each control tick.
-    """
-
-    def log_step(self, data: mujoco.MjData, wrench_tared: np.ndarray, phase: str) -> None: ...
-
-    def log_images(self, time_s: float, rgb: np.ndarray, depth_m: np.ndarray, **kw: object) -> None: ...
-
-    def log_outcome(self, time_s: float, result: dict[str, object]) -> None: ...
-
-    # Optional (looked up with hasattr): log_context(time_s, rgb, box_px, crop_rgb, crop_depth_m),
-    # log_plan(time_s, **runner.record_hooks.plan_values(...)) once after planning, and
-    # log_tick(time_s, **runner.record_hooks.tick_values(...)) at every control tick.
 
 
 _IK_MODEL_CACHE: dict[str, tuple[mujoco.MjModel, str]] = {}

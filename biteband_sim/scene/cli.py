@@ -16,13 +16,13 @@ from __future__ import annotations
 
 import argparse
 import shutil
-import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from biteband_sim.atomic import atomic_write
+from biteband_sim.cli_support import EXIT_OK, add_seed, fail
 from biteband_sim.errors import BitebandError, OutputPathError
 from biteband_sim.foods import FOOD_NAMES, get_food
 from biteband_sim.scene.background import (BACKGROUNDS, BackgroundLayout, check_background,
@@ -34,9 +34,6 @@ if TYPE_CHECKING:
 
     from biteband_sim.foods.base import FoodItem, FoodType
 
-PROG = "biteband"
-EXIT_OK = 0
-EXIT_USAGE = 2
 _CLASSED_ELEMENTS = ("geoms", "joints", "sites", "cameras", "lights", "meshes",
                      "materials", "textures", "actuators", "equalities", "tendons")
 
@@ -59,9 +56,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                    help=f"food item on the plate; one of: {', '.join(FOOD_NAMES)}")
     p.add_argument("--background", default="isolated", metavar="NAME",
                    help=f"what surrounds the item: {', '.join(BACKGROUNDS)} (default %(default)s)")
-    p.add_argument("--seed", type=int, default=0,
-                   help="seed of the item and background draws, as in `biteband attempt` "
-                        "(default %(default)s)")
+    add_seed(p, "seed of the item and background draws, as in `biteband attempt`")
     p.set_defaults(func=run)
 
 
@@ -136,11 +131,9 @@ def run(args: argparse.Namespace) -> int:
         composed = compose_scene(item, layout)
         write_scene_xml(composed.spec, composed.compile().model, path)
     except BitebandError as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return EXIT_USAGE
+        return fail(exc)
     except OSError as exc:
-        print(f"{PROG}: error: cannot write {args.xml}: {exc.strerror or exc}", file=sys.stderr)
-        return EXIT_USAGE
+        return fail(f"cannot write {args.xml}: {exc.strerror or exc}")
     print(f"wrote {path} (open it with: python -m mujoco.viewer --mjcf {path})")
     return EXIT_OK
 

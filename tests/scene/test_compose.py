@@ -114,7 +114,8 @@ def test_the_scene_layer_imports_no_higher_layer_and_no_pymjcf():
                 names = [a.name for a in node.names]
             else:
                 continue
-            assert not [n for n in names if n.startswith(higher)], (path.name, names)
+            assert not [n for n in names if any(n == h or n.startswith(h + ".") for h in higher)], \
+                (path.name, names)
     code = ("import sys, biteband_sim.scene.compose, biteband_sim.scene.cli; "
             "bad = [m for m in sys.modules if m.startswith(('biteband_sim.physics', "
             "'biteband_sim.runner', 'dm_control'))]; print(bad); assert not bad")
