@@ -7,9 +7,7 @@ images at 1 Hz to keep the rendering cheap; the file is read back with rerun's o
 from __future__ import annotations
 
 import pathlib
-import shutil
 import subprocess
-import sys
 from collections import Counter
 from dataclasses import dataclass
 
@@ -23,6 +21,8 @@ from biteband_sim.perception.config import PerceptionConfig
 from biteband_sim.recording import AttemptRecorder
 from biteband_sim.runner.simulator import AttemptConfig, AttemptRecord, Simulator
 from biteband_sim.scene.camera import D415_HEIGHT_PX, D415_WIDTH_PX, d415_intrinsics
+
+from .rerun_cli import rerun_cli
 
 pytestmark = pytest.mark.slow  # builds a Simulator and runs two attempts (~40 s on 2 cores)
 
@@ -49,13 +49,6 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> Recorded:
     return Recorded(path, record, sim, RrdReader(path).stream().to_chunks())
 
 
-def _rerun_cli() -> list[str]:
-    """The rerun executable next to this Python, else the one on PATH, else `python -m rerun`."""
-    beside_python = pathlib.Path(sys.executable).parent / "rerun"
-    if beside_python.exists():
-        return [str(beside_python)]
-    on_path = shutil.which("rerun")
-    return [on_path] if on_path else [sys.executable, "-m", "rerun"]
 
 
 def _rows(chunks: list[Chunk]) -> Counter[str]:
@@ -98,7 +91,7 @@ def test_the_attempt_exercises_what_is_recorded(recorded: Recorded) -> None:
 
 
 def test_the_file_passes_rerun_rrd_verify(recorded: Recorded) -> None:
-    result = subprocess.run([*_rerun_cli(), "rrd", "verify", str(recorded.path)], capture_output=True, text=True,
+    result = subprocess.run([*rerun_cli(), "rrd", "verify", str(recorded.path)], capture_output=True, text=True,
                             timeout=60)
     assert result.returncode == 0, result.stderr
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pathlib
-import shutil
 import subprocess
 import sys
 from collections import Counter
@@ -15,6 +14,8 @@ from rerun.chunk import Chunk, RrdReader
 
 from biteband_sim.errors import ConfigError, InvalidChoice, OutputPathError
 from biteband_sim.recording import AttemptRecorder
+
+from .rerun_cli import rerun_cli
 
 N_STEPS = 30
 IMAGE_HW = (12, 16)
@@ -45,17 +46,10 @@ XML = """
 """
 
 
-def _rerun_cli() -> list[str]:
-    """The rerun executable next to this Python, else the one on PATH, else `python -m rerun`."""
-    beside_python = pathlib.Path(sys.executable).parent / "rerun"
-    if beside_python.exists():
-        return [str(beside_python)]
-    on_path = shutil.which("rerun")
-    return [on_path] if on_path else [sys.executable, "-m", "rerun"]
 
 
 def _rrd_verify(path: pathlib.Path) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([*_rerun_cli(), "rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
+    return subprocess.run([*rerun_cli(), "rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
 
 
 def _chunks(path: pathlib.Path) -> list[Chunk]:
