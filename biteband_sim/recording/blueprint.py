@@ -31,11 +31,10 @@ def _series(origin: str, name: str) -> rrb.TimeSeriesView:
     return rrb.TimeSeriesView(origin=f"/{origin}", name=name, plot_legend=rrb.Corner2D.LeftTop)
 
 
-def attempt_blueprint(timeline: str, extra_tabs: Sequence[rrb.View | rrb.Container] = ()) -> rrb.Blueprint:
+def attempt_blueprint(extra_tabs: Sequence[rrb.View | rrb.Container] = ()) -> rrb.Blueprint:
     """The fixed layout of an attempt recording.
 
     Args:
-        timeline: the timeline the time panel shows (the recorder's simulated time).
         extra_tabs: more views for the tab group beside joints, tool, tines and hold.
     """
     scene = rrb.Spatial3DView(
@@ -72,7 +71,10 @@ def attempt_blueprint(timeline: str, extra_tabs: Sequence[rrb.View | rrb.Contain
         ),
         rrb.BlueprintPanel(state="collapsed"),
         rrb.SelectionPanel(state="collapsed"),
-        rrb.TimePanel(timeline=timeline, state="expanded"),
+        # No timeline named: the blueprint comes first in the file, before any timed data, and a
+        # named timeline the viewer has not seen yet raises a "Timeline not found" warning in
+        # its notifications. The recording's one timeline (sim_time) is picked by the viewer.
+        rrb.TimePanel(state="expanded"),
         auto_layout=False,
         auto_views=False,
     )

@@ -205,7 +205,7 @@ class AttemptRecorder:
             with _strict():
                 rec.send_recording_name(self._path.stem)
                 # Active and default: the file opens in this layout whatever layout the viewer held.
-                rec.send_blueprint(attempt_blueprint(SIM_TIMELINE, self._extra_blueprint_tabs()), make_active=True)
+                rec.send_blueprint(attempt_blueprint(self._extra_blueprint_tabs()), make_active=True)
                 self._log_static(model, body_names, geom_groups)
         except BaseException:
             rec.disconnect()
