@@ -35,12 +35,7 @@ from biteband_sim.foods import FOOD_NAMES, get_food
 from biteband_sim.seed import check_seed
 
 if TYPE_CHECKING:
-    from biteband_sim.runner.simulator import AttemptRecord, Simulator
-
-# Arm links recorded besides the fork, the food and the plate: the JACO bodies as dm_control
-# names them ("b_base", "b_1".."b_6"), under the "jaco/" prefix the scene attaches them with.
-_ARM_LINK_PREFIX = "jaco/b_"
-_PLATE_BODY = "plate"
+    from biteband_sim.runner.simulator import AttemptRecord
 
 _ACTION_CHOICES = ", ".join(f"{a.action_id} {a.name}" for a in ACTIONS)
 
@@ -97,16 +92,6 @@ def _register_attempt(subparsers: argparse._SubParsersAction) -> None:  # type: 
     p.set_defaults(func=_run_attempt)
 
 
-def _recorded_bodies(sim: Simulator) -> list[str]:
-    """Fork, food, arm links and plate: the bodies a recording shows."""
-    model = sim.model
-    names = sim.scene.names
-    arm = [
-        model.body(i).name for i in range(model.nbody) if model.body(i).name.startswith(_ARM_LINK_PREFIX)
-    ]
-    return [names.fork_body, names.food_body, *arm, _PLATE_BODY]
-
-
 def _summary(record: AttemptRecord) -> str:
     lines = [
         f"{record.food} / {record.action} (seed {record.seed}): {record.outcome} ({record.reason})",
@@ -141,9 +126,11 @@ def _run_attempt(args: argparse.Namespace) -> int:
             record = sim.attempt(action)
         else:
             from biteband_sim.recording import AttemptRecorder  # rerun: only when recording
+            from biteband_sim.runner.record_hooks import plate_point_m, recorded_bodies
 
-            recorder = AttemptRecorder(record_path, sim.model, _recorded_bodies(sim),
-                                       camera=sim.scene.names.camera)
+            recorder = AttemptRecorder(record_path, sim.model, recorded_bodies(sim),
+                                       camera=sim.scene.names.camera,
+                                       look_at_m=plate_point_m(sim))
             try:
                 record = sim.attempt(action, recorder=recorder)
             except BaseException:

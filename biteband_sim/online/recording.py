@@ -24,11 +24,7 @@ import rerun.blueprint as rrb
 from biteband_sim.actions import ACTION_NAMES
 from biteband_sim.errors import OutputPathError
 from biteband_sim.recording.rerun_recorder import SIM_TIMELINE, AttemptRecorder, _strict
-
-# Bodies a recording shows: the fork, the food, the JACO links (dm_control's "jaco/b_*") and
-# the plate, as ``biteband attempt --record`` shows them.
-_ARM_LINK_PREFIX = "jaco/b_"
-_PLATE_BODY = "plate"
+from biteband_sim.runner.record_hooks import plate_point_m, recorded_bodies
 
 
 class LearnerAttemptRecorder(AttemptRecorder):
@@ -53,14 +49,6 @@ class LearnerAttemptRecorder(AttemptRecorder):
                                                        f"(p = {float(probs[action]):.3f})"), strict=True)
 
 
-def recorded_bodies(sim: Any) -> list[str]:
-    model = sim.model
-    names = sim.scene.names
-    arm = [model.body(i).name for i in range(model.nbody)
-           if model.body(i).name.startswith(_ARM_LINK_PREFIX)]
-    return [names.fork_body, names.food_body, *arm, _PLATE_BODY]
-
-
 class LearnerRecording:
     """The loop's recording hook (``loop.RecorderHook``) for one trial."""
 
@@ -76,7 +64,8 @@ class LearnerRecording:
         path = self.folder / f"{self.learner}_seed{self.seed_index:03d}_try{step:03d}_{food}.rrd"
         self._time_s = float(sim.data.time)  # the choice is made at the view pose, now
         return LearnerAttemptRecorder(path, sim.model, recorded_bodies(sim),
-                                      camera=sim.scene.names.camera)
+                                      camera=sim.scene.names.camera,
+                                      look_at_m=plate_point_m(sim))
 
     def log_learner(self, recorder: LearnerAttemptRecorder, estimates: np.ndarray,
                     bounds: np.ndarray | None, probs: np.ndarray, action: int) -> None:

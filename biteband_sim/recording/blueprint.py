@@ -27,21 +27,37 @@ import rerun.blueprint as rrb
 from biteband_sim.recording import entities as ent
 
 
+# Where the 3D view's eye starts, from the point it looks at [m, world]: in front of the plate
+# and to the side, above it, so the fork's approach and the item are seen beside the arm.
+EYE_OFFSET_M = (0.30, -0.35, 0.28)
+
+
+def _eye_on(look_at_m: Sequence[float]) -> rrb.EyeControls3D:
+    target = [float(v) for v in look_at_m]
+    eye = [t + o for t, o in zip(target, EYE_OFFSET_M, strict=True)]
+    return rrb.EyeControls3D(position=eye, look_target=target, eye_up=(0.0, 0.0, 1.0))
+
+
 def _series(origin: str, name: str) -> rrb.TimeSeriesView:
     return rrb.TimeSeriesView(origin=f"/{origin}", name=name, plot_legend=rrb.Corner2D.LeftTop)
 
 
-def attempt_blueprint(extra_tabs: Sequence[rrb.View | rrb.Container] = ()) -> rrb.Blueprint:
+def attempt_blueprint(extra_tabs: Sequence[rrb.View | rrb.Container] = (),
+                      look_at_m: Sequence[float] | None = None) -> rrb.Blueprint:
     """The fixed layout of an attempt recording.
 
     Args:
         extra_tabs: more views for the tab group beside joints, tool, tines and hold.
+        look_at_m: (3,) world point the 3D view starts looking at (the plate), from
+            ``EYE_OFFSET_M`` away; None: the viewer frames the whole scene (the arm included,
+            so the fork and food are small).
     """
     scene = rrb.Spatial3DView(
         origin=f"/{ent.WORLD}",
         # The depth image under the pinhole would be back-projected into a 230k point cloud.
         contents=["+ $origin/**", f"- /{ent.CAMERA_DEPTH}"],
         name="Scene (world frame, m)",
+        eye_controls=None if look_at_m is None else _eye_on(look_at_m),
     )
     wrist = rrb.Horizontal(
         rrb.Spatial2DView(origin=f"/{ent.CAMERA_RGB}", name="Wrist RGB"),

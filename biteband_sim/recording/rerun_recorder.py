@@ -153,6 +153,7 @@ class AttemptRecorder:
         geom_groups: Collection[int] = MUJOCO_DEFAULT_VISIBLE_GEOM_GROUPS,
         rgb_jpeg_quality: int | None = DEFAULT_RGB_JPEG_QUALITY,
         camera: str | None = None,
+        look_at_m: Sequence[float] | None = None,
     ) -> None:
         """Open the recording and log the static geometry of `body_names`.
 
@@ -166,6 +167,8 @@ class AttemptRecorder:
             camera: the model camera the images of `log_images` come from: its pose is recorded
                 at every step and its pinhole (the camera's fovy, the images' size) with the
                 first image. None: pose and intrinsics only as `log_images` is given them.
+            look_at_m: (3,) world point the 3D view starts looking at (e.g. the plate's centre);
+                None: the viewer frames the whole scene.
         """
         self._path = check_rrd_path(path)
         if rgb_jpeg_quality is not None and not 1 <= rgb_jpeg_quality <= 100:
@@ -177,6 +180,7 @@ class AttemptRecorder:
         self._rgb_jpeg_quality = rgb_jpeg_quality
         self._camera_id = None if camera is None else _camera_id(model, camera)
         self._camera_fovy_deg = None if camera is None else float(model.cam_fovy[self._camera_id])
+        self._look_at_m = None if look_at_m is None else tuple(float(v) for v in look_at_m)
 
         self._init_buffers(len(body_names))
         self._open_stream(application_id, model, body_names, geom_groups)
@@ -205,7 +209,7 @@ class AttemptRecorder:
             with _strict():
                 rec.send_recording_name(self._path.stem)
                 # Active and default: the file opens in this layout whatever layout the viewer held.
-                rec.send_blueprint(attempt_blueprint(self._extra_blueprint_tabs()), make_active=True)
+                rec.send_blueprint(attempt_blueprint(self._extra_blueprint_tabs(), self._look_at_m), make_active=True)
                 self._log_static(model, body_names, geom_groups)
         except BaseException:
             rec.disconnect()

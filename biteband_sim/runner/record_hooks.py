@@ -23,6 +23,26 @@ if TYPE_CHECKING:
     from biteband_sim.runner.world import AttemptWorld
 
 
+# Bodies a recording shows besides the fork and the food: the JACO links (dm_control names them
+# "b_base", "b_1".."b_6", under the "jaco/" prefix the scene attaches them with) and the plate.
+ARM_LINK_PREFIX = "jaco/b_"
+PLATE_BODY = "plate"
+
+
+def recorded_bodies(sim: AttemptWorld) -> list[str]:
+    """Fork, food, arm links and plate: the bodies an attempt's recording shows."""
+    model, names = sim.model, sim.scene.names
+    arm = [model.body(i).name for i in range(model.nbody)
+           if model.body(i).name.startswith(ARM_LINK_PREFIX)]
+    return [names.fork_body, names.food_body, *arm, PLATE_BODY]
+
+
+def plate_point_m(sim: AttemptWorld) -> tuple[float, float, float]:
+    """(3,) the centre of the plate's surface [m, world]: where a recording's 3D view looks."""
+    x_m, y_m = sim.scene.plate_centre_xy_m
+    return float(x_m), float(y_m), float(sim.scene.plate_surface_z_m)
+
+
 def plan_values(plan: SkewerPlan, planning_error: str | None) -> dict[str, object]:
     """The plan's key tool positions in the order the motion visits them, its tool orientation,
     the strategy's force threshold and the reachability verdict, as ``log_plan``'s keywords."""

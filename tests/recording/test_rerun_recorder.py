@@ -383,3 +383,14 @@ def test_bad_tick_inputs_raise_config_error(model: mujoco.MjModel, tmp_path: pat
         with pytest.raises(ConfigError, match="force_threshold_n"):
             recorder.log_plan(0.0, key_positions_m={"a": np.zeros(3), "b": np.ones(3)}, R_world_tool=np.eye(3),
                               force_threshold_n=0.0)
+
+
+def test_the_3d_view_starts_looking_at_the_given_point_from_the_eye_offset() -> None:
+    from biteband_sim.recording.blueprint import EYE_OFFSET_M, _eye_on, attempt_blueprint
+
+    eye = _eye_on((0.42, 0.0, 0.009))
+    assert np.allclose(np.ravel(eye.look_target.as_arrow_array().to_pylist()), [0.42, 0.0, 0.009])
+    assert np.allclose(np.ravel(eye.position.as_arrow_array().to_pylist()),
+                       np.add((0.42, 0.0, 0.009), EYE_OFFSET_M))
+    attempt_blueprint(look_at_m=(0.42, 0.0, 0.009))  # builds with and without the eye
+    attempt_blueprint()
