@@ -168,9 +168,10 @@ def _assemble() -> mujoco.MjSpec:
     spec.attach(arm, prefix=ARM_PREFIX, frame=spec.body(ARM_MOUNT_BODY).add_frame())
     # dm_control's Kinova model disables MuJoCo's native convex collision (GJK/EPA) in favour
     # of libccd's MPR (its common.xml); the scene's <option> is the one compiled, and it keeps
-    # MuJoCo's default, GJK/EPA (cleared here all the same, should the XML ever set it). MPR returns *a* penetration, not the smallest: a thin leaf part
-    # landing on the plate was given a 36 mm deep, nearly horizontal contact and thrown off at
-    # 60 m/s (docs/physics.md, "Known limits").
+    # MuJoCo's default, GJK/EPA (cleared here all the same, should the XML ever set it). MPR
+    # returns *a* penetration, not the smallest: a thin leaf part landing on the plate was given
+    # a 36 mm deep, nearly horizontal contact and thrown off at 60 m/s (docs/physics.md, "Known
+    # limits").
     spec.option.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_NATIVECCD)
     return spec
 
