@@ -2,8 +2,8 @@
 
 Each package's ``cli.py`` keeps only its own subcommands and takes these from here, so bad
 input reads the same everywhere: one line on stderr that names what is valid, exit status
-``EXIT_USAGE``, no traceback. Base layer: imports only ``errors`` and ``actions`` (a list of
-valid names, e.g. the foods, is passed in by the caller).
+``EXIT_USAGE``, no traceback. Base layer: imports only ``errors``, ``actions`` and
+``worker_pool`` (a list of valid names, e.g. the foods, is passed in by the caller).
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from collections.abc import Sequence
 
 from biteband_sim.actions import ACTION_NAMES, parse_action
 from biteband_sim.errors import InvalidChoice
+from biteband_sim.worker_pool import Backend
 
 PROG = "biteband"
 EXIT_OK = 0
@@ -82,9 +83,22 @@ def add_seed(parser: argparse.ArgumentParser, what: str = "seed of every random 
 
 
 def add_workers(parser: argparse.ArgumentParser) -> None:
-    """``--workers N`` (default 1): processes of ``biteband_sim.worker_pool``."""
+    """``--workers N`` (default 1): processes of ``biteband_sim.worker_pool``; with them
+    ``--backend {local,ray}`` and ``--ray-address ADDR`` (see ``backend_of``)."""
     parser.add_argument("--workers", type=int, default=1,
-                        help="worker processes (default %(default)s)")
+                        help="worker processes (default %(default)s; with --backend ray and no "
+                             "address: the local Ray instance's CPUs)")
+    parser.add_argument("--backend", default="local", metavar="{local,ray}",
+                        help="where the attempts run: local, a process pool on this machine "
+                             "(default), or ray, tasks on a Ray cluster (docs/cluster.md)")
+    parser.add_argument("--ray-address", metavar="ADDR",
+                        help="with --backend ray: the cluster to join (default: start a local "
+                             "Ray instance for this run)")
+
+
+def backend_of(args: argparse.Namespace) -> Backend:
+    """The ``Backend`` of ``add_workers``' options; raises InvalidChoice / ConfigError."""
+    return Backend(args.backend, args.ray_address)
 
 
 def add_json(parser: argparse.ArgumentParser, what: str = "the result") -> None:
@@ -98,4 +112,5 @@ def add_no_progress(parser: argparse.ArgumentParser) -> None:
 
 
 __all__ = ["ALL", "EXIT_OK", "EXIT_USAGE", "PROG", "OneLineParser", "action_list", "add_json",
-           "add_no_progress", "add_seed", "add_workers", "choice_list", "csv_list", "fail"]
+           "add_no_progress", "add_seed", "add_workers", "backend_of", "choice_list", "csv_list",
+           "fail"]

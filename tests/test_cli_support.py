@@ -40,3 +40,20 @@ def test_actions_are_taken_by_name_or_id_and_returned_in_table_order():
     assert action_list(None) == ACTION_NAMES
     with pytest.raises(InvalidChoice, match="0 VS-0"):
         action_list("XX-0")
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["success-table", "--backend", "dask"], "unknown backend 'dask'; valid: local, ray"),
+    (["stress", "--attempts", "1", "--ray-address", "auto"], "a Ray address needs the ray backend"),
+    (["collect", "--foods", "apple", "--attempts-per-action", "1", "--out", "x", "--backend", "dask"],
+     "unknown backend 'dask'"),
+])
+def test_a_bad_backend_is_refused_in_one_line_before_anything_runs(argv, message, capsys, tmp_path,
+                                                                   monkeypatch):
+    from biteband_sim.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == EXIT_USAGE
+    err = capsys.readouterr().err.strip()
+    assert message in err and len(err.splitlines()) == 1
+    assert not (tmp_path / "x").exists()

@@ -18,3 +18,35 @@ def test_results_and_reports_come_in_input_order(workers, chunksize):
 def test_no_workers_is_refused():
     with pytest.raises(ConfigError, match="workers must be >= 1"):
         map_trials(abs, [1], 0, "t", progress=False)
+
+
+def test_a_backend_is_local_or_ray_and_only_ray_takes_an_address():
+    from biteband_sim.errors import InvalidChoice
+    from biteband_sim.worker_pool import BACKENDS, Backend
+
+    assert BACKENDS == ("local", "ray") and Backend() == Backend("local", None)
+    with pytest.raises(InvalidChoice, match="valid: local, ray"):
+        Backend("dask")
+    with pytest.raises(ConfigError, match="needs the ray backend"):
+        Backend("local", "auto")
+
+
+@pytest.mark.slow
+def test_the_ray_backend_gives_the_local_results_in_input_order_and_stops_its_instance():
+    import ray
+
+    from biteband_sim.worker_pool import Backend
+
+    seen = []
+    out = map_trials(abs, [-3, 1, -4, 1, -5], 2, "t", progress=False,
+                     on_result=lambda i, r: seen.append((i, r)), backend=Backend("ray"))
+    assert out == [3, 1, 4, 1, 5] and seen == list(enumerate(out))
+    assert not ray.is_initialized()
+
+
+@pytest.mark.slow
+def test_a_task_that_raises_ends_the_ray_run_with_its_error():
+    from biteband_sim.worker_pool import Backend
+
+    with pytest.raises(TypeError):
+        map_trials(abs, [1, "x"], 2, "t", progress=False, backend=Backend("ray"))

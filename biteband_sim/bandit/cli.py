@@ -18,7 +18,7 @@ from biteband_sim.atomic import atomic_write
 from biteband_sim.bandit.environment import COST_SOURCES
 from biteband_sim.bandit.sources import DATASET_ENV_VAR, DEFAULT_LOGGED_DATASET, resolve_dataset
 from biteband_sim.bandit.tuning import DEFAULT_UNSEEN, PARAMS, SweepConfig, run_sweep
-from biteband_sim.cli_support import EXIT_OK, add_seed, add_workers, csv_list, fail
+from biteband_sim.cli_support import EXIT_OK, add_seed, add_workers, backend_of, csv_list, fail
 from biteband_sim.errors import BitebandError, ConfigError, OutputPathError
 
 PROG = "biteband tune"
@@ -124,7 +124,7 @@ def run_tune(args: argparse.Namespace) -> int:
         out_dir = args.out if args.out is not None else Path("runs") / "tune" / args.param
         dataset = resolve_dataset(args.dataset, synthetic_seed=args.seed)
         started = time.perf_counter()
-        result = run_sweep(dataset, config, workers=args.workers)
+        result = run_sweep(dataset, config, workers=args.workers, backend=backend_of(args))
         payload = result.to_dict()
         payload["elapsed_s"] = round(time.perf_counter() - started, 3)
         try:

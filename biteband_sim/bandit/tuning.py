@@ -38,7 +38,7 @@ from biteband_sim.bandit.run import run_policy
 from biteband_sim.bandit.stats import mean_ci95
 from biteband_sim.bandit.warm_start import warm_start
 from biteband_sim.errors import ConfigError, InvalidChoice
-from biteband_sim.worker_pool import map_trials
+from biteband_sim.worker_pool import LOCAL, Backend, map_trials
 
 PARAMS: tuple[str, ...] = ("lambda", "epsilon", "alpha", "dim")
 DEFAULT_VALUES: dict[str, tuple[float, ...]] = {
@@ -215,8 +215,10 @@ class SweepResult:
         }
 
 
-def run_sweep(dataset: LoggedDataset, config: SweepConfig, workers: int = 1) -> SweepResult:
-    """Run ``config`` on ``dataset`` with ``workers`` processes (1: in this process).
+def run_sweep(dataset: LoggedDataset, config: SweepConfig, workers: int = 1,
+              backend: Backend = LOCAL) -> SweepResult:
+    """Run ``config`` on ``dataset`` with ``workers`` processes (1: in this process), or on
+    ``backend``.
 
     Raises:
         InvalidChoice: an unseen food not in the data set.
@@ -235,7 +237,8 @@ def run_sweep(dataset: LoggedDataset, config: SweepConfig, workers: int = 1) -> 
         seen = dataset.with_features(X).subset(~pool_mask) if config.warm_start else None
         for si in range(config.seeds):
             jobs.append(_Job(config, vi, si, X, pool_mask, costs, binary, seen, setting))
-    outputs = map_trials(_run_job, jobs, workers, "tune", progress=False, unit="run")
+    outputs = map_trials(_run_job, jobs, workers, "tune", progress=False, unit="run",
+                         backend=backend)
     result = SweepResult(config, dataset.source, "full" if binary else "dr", int(costs.shape[0]))
     for vi, value in enumerate(config.values):
         mine = sorted((o for o in outputs if o["vi"] == vi), key=lambda o: o["si"])

@@ -118,18 +118,36 @@ class ChunkSummary:
     outcomes: dict[Outcome, int] = field(default_factory=dict)
 
 
-def collect_chunk(job: ChunkJob) -> ChunkSummary:
-    """Run every unit of ``job.plan`` and commit the chunk (crops, then Parquet).
+@dataclass(frozen=True)
+class ChunkData:
+    """One chunk's attempts as a worker returns them to the driver, which commits them."""
 
-    Module-level so that ``map_trials`` can send it to a spawned worker process. Nothing is
-    written until every unit of the chunk has run: an interruption loses at most this chunk.
+    plan: ChunkPlan
+    rows: list[dict[str, Any]]
+    rgb: np.ndarray  # (n, 144, 144, 3) uint8
+    depth_mm: np.ndarray  # (n, 144, 144) uint16
+    all_actions: bool
+
+
+def run_chunk(job: ChunkJob) -> ChunkData:
+    """Run every unit of ``job.plan``; nothing is written (``commit_chunk`` writes it).
+
+    Module-level so that ``map_trials`` can send it to a worker process or a Ray task, which
+    need no file system shared with the driver.
     """
     results = [run_unit(u, job.config, job.config_hash, job.all_actions)
                for u in job.plan.units()]
-    rows = [r.row for r in results]
-    write_chunk(Path(job.root), job.plan.chunk, rows, np.stack([r.rgb for r in results]),
-                np.stack([r.depth_mm for r in results]), job.all_actions)
-    per_unit = len(ACTIONS) if job.all_actions else 1
-    return ChunkSummary(job.plan.chunk, len(rows), len(rows) * per_unit,
+    return ChunkData(job.plan, [r.row for r in results], np.stack([r.rgb for r in results]),
+                     np.stack([r.depth_mm for r in results]), job.all_actions)
+
+
+def commit_chunk(root: Path, data: ChunkData) -> ChunkSummary:
+    """Write ``data`` into the data set at ``root`` (crops, then Parquet, each atomically) and
+    summarize it. Called in the driver as each chunk arrives: an interruption loses at most the
+    chunks not yet arrived."""
+    rows = data.rows
+    write_chunk(root, data.plan.chunk, rows, data.rgb, data.depth_mm, data.all_actions)
+    per_unit = len(ACTIONS) if data.all_actions else 1
+    return ChunkSummary(data.plan.chunk, len(rows), len(rows) * per_unit,
                         float(sum(r["wall_time_s"] for r in rows)),
                         dict(Counter(Outcome(r["outcome"]) for r in rows)))

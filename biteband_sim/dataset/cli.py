@@ -12,8 +12,8 @@ import json
 from pathlib import Path
 
 from biteband_sim.backgrounds import BACKGROUNDS
-from biteband_sim.cli_support import (ALL, EXIT_OK, add_json, add_no_progress, add_seed, add_workers,
-                                      csv_list, fail)
+from biteband_sim.cli_support import (ALL, EXIT_OK, add_json, add_no_progress, add_seed,
+                                      add_workers, backend_of, csv_list, fail)
 from biteband_sim.errors import BitebandError
 
 
@@ -28,7 +28,7 @@ def _run_collect(args: argparse.Namespace) -> int:
                                attempts_per_action=args.attempts_per_action, seed=args.seed,
                                all_actions=args.all_actions, workers=args.workers)
         report = collect(args.out, config, progress=not args.no_progress,
-                         any_code=args.resume_any_code)
+                         any_code=args.resume_any_code, backend=backend_of(args))
     except BitebandError as exc:
         return fail(exc)
     except OSError as exc:

@@ -4,8 +4,9 @@ The directory's manifest fixes the collection (seed, AttemptConfig, ``--all-acti
 arguments only say which units should exist: ``6 * attempts_per_action`` per (food,
 background). Units already committed are skipped, so re-running the same command resumes an
 interrupted collection, and a larger ``attempts_per_action`` or more foods / backgrounds append
-only the new units. Chunks run in worker processes (``biteband_sim.worker_pool.map_trials``); each
-commits itself (crops, then Parquet) the moment its units are done.
+only the new units. Chunks run in worker processes or Ray tasks
+(``biteband_sim.worker_pool.map_trials``) and come back to this process, which commits each
+(crops, then Parquet, atomically) the moment it arrives: the workers need no shared file system.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import fcntl
 import os
 import time
 from collections import Counter
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -24,13 +25,14 @@ from typing import Any
 from biteband_sim import __version__
 from biteband_sim.bandit.errors import DatasetError
 from biteband_sim.code_version import PACKAGE_NAME, CodeIdentity, code_identity
-from biteband_sim.dataset.attempts import ChunkJob, ChunkSummary, collect_chunk
+from biteband_sim.dataset.attempts import ChunkJob, ChunkSummary, commit_chunk, run_chunk
 from biteband_sim.dataset.layout import (CROPS_DIR, CROPS_SUFFIX, MANIFEST_FILE, MAX_UNITS,
                                          TABLE_DIR, ChunkId, committed_chunks, table_path)
 from biteband_sim.dataset.manifest import Manifest, read_manifest, write_manifest
 from biteband_sim.dataset.names import BACKGROUNDS, N_ACTIONS
 from biteband_sim.dataset.units import CHUNK_UNITS, plan_chunks
 from biteband_sim.errors import ConfigError, InvalidChoice, OutputPathError
+from biteband_sim.worker_pool import LOCAL, Backend, map_trials
 from biteband_sim.foods import FOOD_NAMES
 from biteband_sim.primitives.types import Outcome
 
@@ -213,7 +215,8 @@ def remove_debris(root: Path) -> list[Path]:
 
 
 def collect(root: str | Path, config: CollectConfig, attempt_config: Any = None,
-            progress: bool = True, any_code: bool = False) -> CollectReport:
+            progress: bool = True, any_code: bool = False,
+            backend: Backend = LOCAL) -> CollectReport:
     """Collect the units of ``config`` that ``root`` lacks; return what was done.
 
     Args:
@@ -226,7 +229,6 @@ def collect(root: str | Path, config: CollectConfig, attempt_config: Any = None,
         OutputPathError, DatasetError: see ``check_output_dir`` and ``check_code``; another
             collect holds the lock.
     """
-    from biteband_sim.worker_pool import map_trials
     from biteband_sim.runner.simulator import AttemptConfig
 
     out = Path(root)
@@ -248,9 +250,10 @@ def collect(root: str | Path, config: CollectConfig, attempt_config: Any = None,
         jobs = [ChunkJob(str(out), p, attempt_config, manifest.config_hash, config.all_actions)
                 for p in plans]
         workers = max(1, min(config.workers, len(jobs)))
-        summaries: Sequence[ChunkSummary] = map_trials(
-            collect_chunk, jobs, workers, desc=f"collect ({len(jobs)} chunks)", progress=progress,
-            unit="chunk")
+        summaries: list[ChunkSummary] = []
+        map_trials(run_chunk, jobs, workers, desc=f"collect ({len(jobs)} chunks)",
+                   progress=progress, unit="chunk", backend=backend,
+                   on_result=lambda _, data: summaries.append(commit_chunk(out, data)))
     collected = sum(s.rows for s in summaries)
     outcomes: Counter[Outcome] = Counter()
     for s in summaries:

@@ -9,8 +9,9 @@ from pathlib import Path
 from biteband_sim.actions import ACTION_NAMES
 from biteband_sim.atomic import check_output_file, write_text_atomic
 from biteband_sim.backgrounds import BACKGROUNDS, check_background
-from biteband_sim.cli_support import (ALL, EXIT_OK, action_list, add_json, add_no_progress, add_seed,
-                                      add_workers, choice_list, csv_list, fail)
+from biteband_sim.cli_support import (ALL, EXIT_OK, action_list, add_json, add_no_progress,
+                                      add_seed, add_workers, backend_of, choice_list, csv_list,
+                                      fail)
 from biteband_sim.errors import BitebandError, ConfigError, InvalidChoice
 from biteband_sim.foods import FOOD_NAMES
 
@@ -30,9 +31,10 @@ def _run_success_table(args: argparse.Namespace) -> int:
         config = TableConfig(foods=foods, actions=actions, trials=args.trials, seed=args.seed,
                              workers=args.workers, real_backgrounds=backgrounds,
                              background=background)
+        backend = backend_of(args)
     except BitebandError as exc:
         return fail(exc)
-    table = run_success_table(config, progress=not args.no_progress)
+    table = run_success_table(config, progress=not args.no_progress, backend=backend)
     payload = table.to_json_dict()
     text = json.dumps(payload, indent=1) if args.json else format_table(table)
     print(text)
@@ -50,9 +52,10 @@ def _run_stress(args: argparse.Namespace) -> int:
         check_output_file(args.out)
         config = StressConfig(attempts=args.attempts, seed=args.seed, workers=args.workers,
                               foods=foods, backgrounds=backgrounds)
+        backend = backend_of(args)
     except BitebandError as exc:
         return fail(exc)
-    report = run_stress(config, progress=not args.no_progress)
+    report = run_stress(config, progress=not args.no_progress, backend=backend)
     if args.json:
         print(json.dumps(report, indent=1))
     else:

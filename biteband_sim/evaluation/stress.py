@@ -24,7 +24,7 @@ from biteband_sim.scene.background import check_background, depth_below_dome_m, 
 from biteband_sim.scene.environment import PLATE_WELL_RADIUS_M
 from biteband_sim.scene.fork import tine_tips_in_fork_m
 from biteband_sim.seed import check_seed
-from biteband_sim.worker_pool import map_trials
+from biteband_sim.worker_pool import LOCAL, Backend, map_trials
 
 # A tip or an item centre deeper than this below the plate's surface, inside the well, is in
 # the ceramic: contact penetration of a few tenths of a mm is normal, a millimetre is not.
@@ -165,11 +165,13 @@ def _one(args: tuple[int, int, tuple[str, ...], tuple[str, ...]]) -> StressResul
     return res
 
 
-def run_stress(config: StressConfig, progress: bool = True) -> dict[str, object]:
-    """Run the attempts; return counts and the offending attempts (JSON-ready)."""
+def run_stress(config: StressConfig, progress: bool = True,
+               backend: Backend = LOCAL) -> dict[str, object]:
+    """Run the attempts (on ``backend``); return counts and the offending attempts
+    (JSON-ready)."""
     results = map_trials(_one, [(i, config.seed, config.foods, config.backgrounds)
                                 for i in range(config.attempts)],
-                         config.workers, "stress", progress)
+                         config.workers, "stress", progress, backend=backend)
     bad = [r.to_json_dict() for r in results if r.crash or r.non_finite or r.warnings
            or r.item_tunnelled or r.tines_in_plate or not r.reason]
     outcomes: dict[str, int] = {}

@@ -26,7 +26,7 @@ from biteband_sim.evaluation.trials import TrialSpec, run_trial
 from biteband_sim.foods import FOOD_NAMES
 from biteband_sim.primitives.types import Outcome
 from biteband_sim.seed import check_seed
-from biteband_sim.worker_pool import map_trials
+from biteband_sim.worker_pool import LOCAL, Backend, map_trials
 
 OUTCOMES: tuple[Outcome, ...] = tuple(Outcome)  # success, failure, discarded: the JSON's key order
 
@@ -127,12 +127,14 @@ def _outcome_and_reason(spec: TrialSpec) -> tuple[Outcome, str]:
 
 
 def run_success_table(config: TableConfig, progress: bool = True,
-                      real: RealRates | None = None) -> SuccessTable:
-    """Run every trial (in parallel when ``config.workers`` > 1) and tabulate."""
+                      real: RealRates | None = None, backend: Backend = LOCAL) -> SuccessTable:
+    """Run every trial (in parallel when ``config.workers`` > 1, or on ``backend``) and
+    tabulate."""
     ids = {a.name: a.action_id for a in ACTIONS}
     specs = [TrialSpec(f, ids[a], t, config.seed, config.background)
              for f in config.foods for a in config.actions for t in range(config.trials)]
-    results = map_trials(_outcome_and_reason, specs, config.workers, "success-table", progress)
+    results = map_trials(_outcome_and_reason, specs, config.workers, "success-table", progress,
+                         backend=backend)
     counts = {f: {a: {o: 0 for o in OUTCOMES} for a in config.actions} for f in config.foods}
     reasons: dict[str, dict[str, dict[str, int]]] = {
         f: {a: {} for a in config.actions} for f in config.foods}

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from biteband_sim.cli_support import (EXIT_OK, add_json, add_no_progress, add_seed, add_workers,
-                                      choice_list, csv_list, fail)
+                                      backend_of, choice_list, csv_list, fail)
 from biteband_sim.errors import BitebandError, OutputPathError
 from biteband_sim.online import defaults
 
@@ -115,7 +115,8 @@ def _run_online(args: argparse.Namespace, build: Any) -> int:
         summary = run_experiment(config, out, args.workers, args.force, args.record_dir,
                                  not args.no_progress, _command(),
                                  resume=args.resume or args.resume_any_code,
-                                 resume_any_code=args.resume_any_code)
+                                 resume_any_code=args.resume_any_code,
+                                 backend=backend_of(args))
     except BitebandError as exc:
         return fail(exc)
     except OSError as exc:
@@ -165,7 +166,7 @@ def _run_best_sets(args: argparse.Namespace) -> int:
         from biteband_sim.online.best_sets import best_sets_payload
 
         config = TableConfig(foods=foods, trials=args.trials, seed=args.seed, workers=args.workers)
-        table = run_success_table(config, progress=not args.no_progress)
+        table = run_success_table(config, progress=not args.no_progress, backend=backend_of(args))
         payload = best_sets_payload(table.to_json_dict(), {
             "command": _command(), "trials": args.trials, "seed": args.seed,
             "background": "isolated", "package_version": biteband_sim.__version__})

@@ -25,7 +25,7 @@ from biteband_sim.online.errors import ExperimentInputError
 from biteband_sim.online.run_folder import FORMAT_NAME, FORMAT_VERSION, check_run_folder, write_json
 from biteband_sim.online.trial import TrialJob, TrialResult, run_trial
 from biteband_sim.online.trial_cache import TrialCache
-from biteband_sim.worker_pool import map_trials
+from biteband_sim.worker_pool import LOCAL, Backend, map_trials
 
 SEEDING = ("world(food, generation) = SeedSequence(seed, spawn_key=(0, seed_index, FOOD_NAMES.index(food), "
            "generation)); policy = SeedSequence(seed, spawn_key=(1, LEARNERS.index(learner), seed_index)); "
@@ -74,7 +74,7 @@ def experiment_key(config: ExperimentConfig, inputs: dict[str, Any]) -> str:
 def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force: bool = False,
                    record_dir: Path | None = None, progress: bool = True,
                    command: str | None = None, resume: bool = False,
-                   resume_any_code: bool = False) -> dict[str, Any]:
+                   resume_any_code: bool = False, backend: Backend = LOCAL) -> dict[str, Any]:
     """Run ``config`` into the run folder ``out``; returns the summary (also in summary.json).
 
     With ``resume``, the trials an interrupted run of the same experiment finished are reused
@@ -111,7 +111,7 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
     jobs = [TrialJob(config, learner, s,
                      str(record_dir) if record_dir is not None and s == RECORDED_SEED_INDEX else None)
             for learner in config.learners for s in range(config.seeds)]
-    results, wall_s, resumed = _run_trials(config, jobs, cache, workers, progress)
+    results, wall_s, resumed = _run_trials(config, jobs, cache, workers, progress, backend)
     summary = _write_results(config, out, results, best, workers, wall_s, resumed)
     cache.clear()
     return summary
@@ -132,7 +132,7 @@ def _write_config(out: Path, config: ExperimentConfig, key: str, inputs: dict[st
 
 
 def _run_trials(config: ExperimentConfig, jobs: list[TrialJob], cache: TrialCache, workers: int,
-                progress: bool) -> tuple[list[TrialResult], float, int]:
+                progress: bool, backend: Backend) -> tuple[list[TrialResult], float, int]:
     """Every job's result, in job order (cached trials reused, each fresh one cached as it
     ends); the wall time of the fresh ones [s] and how many were reused."""
     done = {i: r for i, r in enumerate(cache.load(j) for j in jobs) if r is not None}
@@ -141,7 +141,7 @@ def _run_trials(config: ExperimentConfig, jobs: list[TrialJob], cache: TrialCach
     fresh: list[TrialResult] = map_trials(
         run_trial, [jobs[i] for i in todo], workers, f"{config.experiment} trials", progress,
         unit="trial", on_result=lambda k, result: cache.save(jobs[todo[k]], result),
-        chunksize=1)  # trials take tens of seconds: hand them out (and save them) one by one
+        chunksize=1, backend=backend)  # trials take tens of seconds: hand them out (and save them) one by one
     wall_s = time.perf_counter() - wall0
     done.update(zip(todo, fresh))
     return [done[i] for i in range(len(jobs))], wall_s, len(jobs) - len(todo)

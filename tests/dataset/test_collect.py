@@ -174,6 +174,20 @@ def test_physical_collection_is_reproducible(physical_dir: Path, tmp_path: Path)
         assert np.array_equal(a, b)
 
 
+@pytest.mark.slow
+def test_a_collection_on_ray_tasks_equals_the_local_one(physical_dir: Path, tmp_path: Path) -> None:
+    from biteband_sim.worker_pool import Backend
+
+    # The tasks return their chunks; this process writes them (no shared file system needed).
+    report = collect(tmp_path / "ray", dataclasses.replace(PHYSICAL, workers=2), progress=False,
+                     backend=Backend("ray"))
+    assert report.units_collected == 6 and report.chunks == 2
+    assert _table(tmp_path / "ray").equals(_table(physical_dir))
+    on_ray, local = AttemptDataset.open(tmp_path / "ray"), AttemptDataset.open(physical_dir)
+    for a, b in zip(local.crops(range(6)), on_ray.crops(range(6))):
+        assert np.array_equal(a, b)
+
+
 def _rewrite_code(root: Path, code: Any) -> None:
     import json
 

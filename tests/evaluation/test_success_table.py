@@ -26,6 +26,16 @@ def test_the_table_does_not_depend_on_the_number_of_workers():
 
 
 @pytest.mark.slow
+def test_the_table_is_the_same_on_a_local_ray_instance():
+    from biteband_sim.worker_pool import Backend
+
+    cfg = TableConfig(foods=("apple",), actions=("VS-90", "TA-0"), trials=2, seed=4, workers=2)
+    local = run_success_table(cfg, progress=False).to_json_dict()
+    on_ray = run_success_table(cfg, progress=False, backend=Backend("ray")).to_json_dict()
+    assert json.dumps(local, sort_keys=True) == json.dumps(on_ray, sort_keys=True)
+
+
+@pytest.mark.slow
 def test_the_json_carries_rates_counts_discards_real_rates_and_the_mae():
     table = run_success_table(TableConfig(foods=("apple",), actions=("VS-90",), trials=2),
                               progress=False)
