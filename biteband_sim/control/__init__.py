@@ -1,8 +1,7 @@
 """Cartesian motion and joint commands: mink IK, the moving Cartesian set-point, and the F/T
 force guard (low-pass filter and force-threshold stop). No scene, no physics.
 
-The names below are the public surface; they are imported on first use (PEP 562), so importing
-one light module of this package (e.g. for the CLI's names) does not pull in mujoco.
+``__all__`` is the public surface, imported on first use (``_lazy.lazy_exports``).
 """
 
 from __future__ import annotations

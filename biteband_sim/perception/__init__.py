@@ -1,8 +1,7 @@
 """What the wrist camera sees: the seeded visual domain, RGBD rendering, the detection box, the
 crop and the item's pose estimated from depth (``ContextPerceiver`` runs them in order).
 
-The names below are the public surface; they are imported on first use (PEP 562), so importing
-one light module of this package (e.g. for the CLI's names) does not pull in mujoco.
+``__all__`` is the public surface, imported on first use (``_lazy.lazy_exports``).
 """
 
 from __future__ import annotations

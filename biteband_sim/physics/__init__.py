@@ -1,8 +1,7 @@
 """The skewer contact model that acts on MuJoCo each physics step: puncture, the flesh's hold on
 inserted tines (a weld this package adds to the scene's spec), slip and tearing.
 
-The names below are the public surface; they are imported on first use (PEP 562), so importing
-one light module of this package (e.g. for the CLI's names) does not pull in mujoco.
+``__all__`` is the public surface, imported on first use (``_lazy.lazy_exports``).
 """
 
 from __future__ import annotations

@@ -1,8 +1,7 @@
 """One persistent simulated world and the attempts made in it: ``Simulator`` composes the scene,
 perceives, plans, checks reach, runs the primitive's control loop and builds the record.
 
-The names below are the public surface; they are imported on first use (PEP 562), so importing
-one light module of this package (e.g. for the CLI's names) does not pull in mujoco.
+``__all__`` is the public surface, imported on first use (``_lazy.lazy_exports``).
 """
 
 from __future__ import annotations

@@ -2,8 +2,7 @@
 dm_control's JACO attached in code, and what each attempt generates (the food item, the lettuce
 bed), composed as one ``MjSpec`` and compiled.
 
-The names below are the public surface; they are imported on first use (PEP 562), so importing
-one light module of this package (e.g. for the CLI's names) does not pull in mujoco.
+``__all__`` is the public surface, imported on first use (``_lazy.lazy_exports``).
 """
 
 from __future__ import annotations
