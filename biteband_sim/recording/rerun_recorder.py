@@ -735,20 +735,21 @@ class _SeriesBuffer:
         self._samples = {}
 
 
+def _element_id(model: mujoco.MjModel, kind: mujoco.mjtObj, what: str, name: str, count: int) -> int:
+    """The id of the model's ``kind`` element ``name``; raises InvalidChoice naming the valid ones."""
+    element_id = mujoco.mj_name2id(model, kind, name)
+    if element_id < 0:
+        valid = [mujoco.mj_id2name(model, kind, i) or f"<unnamed {i}>" for i in range(count)]
+        raise InvalidChoice(what, name, valid)
+    return element_id
+
+
 def _camera_id(model: mujoco.MjModel, name: str) -> int:
-    camera_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, name)
-    if camera_id < 0:
-        valid = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_CAMERA, i) or f"<unnamed {i}>" for i in range(model.ncam)]
-        raise InvalidChoice("camera", name, valid)
-    return camera_id
+    return _element_id(model, mujoco.mjtObj.mjOBJ_CAMERA, "camera", name, model.ncam)
 
 
 def _body_id(model: mujoco.MjModel, name: str) -> int:
-    body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
-    if body_id < 0:
-        valid = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, i) or f"<unnamed {i}>" for i in range(model.nbody)]
-        raise InvalidChoice("body", name, valid)
-    return body_id
+    return _element_id(model, mujoco.mjtObj.mjOBJ_BODY, "body", name, model.nbody)
 
 
 def _transform(pos: np.ndarray, quat_wxyz: np.ndarray) -> rr.Transform3D:
