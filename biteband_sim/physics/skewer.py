@@ -244,10 +244,11 @@ class SkewerModel:
             tine_index[gid] = tine
         is_food = np.zeros(model.ngeom, dtype=bool)
         is_food[self._food_geoms] = True
+        table = np.where(is_food[:, None], tine_index[None, :],
+                         np.where(is_food[None, :], tine_index[:, None], -1))
+        self._pair_tine_table = np.ascontiguousarray(table, dtype=np.int64)  # for physics/hot_loop
         # Nested Python lists: a contact scan of a few contacts reads them faster than numpy.
-        self._pair_tine: list[list[int]] = np.where(
-            is_food[:, None], tine_index[None, :],
-            np.where(is_food[None, :], tine_index[:, None], -1)).tolist()
+        self._pair_tine: list[list[int]] = table.tolist()
 
     # -- queries -----------------------------------------------------------------------------
     @property
@@ -407,7 +408,7 @@ class SkewerModel:
         # a tip that stops touching starts again from zero.
         push = np.where(self.touching, self._push_n + self._push_gain * (shared - self._push_n),
                         0.0)
-        self._push_n = push
+        self._push_n[:] = push  # in place: the compiled twin holds a pointer to it
         self._any_push = bool(self.touching.any())
         pierced = np.flatnonzero(push > self.material.puncture_force_n)
         if pierced.size:

@@ -33,6 +33,8 @@ from biteband_sim.foods.base import FoodItem, FoodType
 from biteband_sim.perception.context import PerceivedContext
 from biteband_sim.perception.domain import Domain, apply_domain, sample_domain
 from biteband_sim.physics.hold import add_skewer_weld
+from biteband_sim.physics.hot_loop import HotLoop
+from biteband_sim.physics.hot_loop import available as hot_loop_available
 from biteband_sim.physics.skewer import SkewerModel
 from biteband_sim.primitives import MachineState, SkewerPrimitive, plan_skewer
 from biteband_sim.primitives.outcome import planning_failed_reason
@@ -103,6 +105,9 @@ class Simulator:
         self.attempts_made = 0
         self._replace_pending = False
         self._force_guard = ForceGuard(FT_FILTER_TIME_S)  # the F/T filter and force threshold
+        # Step with the compiled hot loop where it is built (False: the Python reference).
+        self.compiled = True
+        self._hot: HotLoop | None = None
         self._new_item(initial=True)
 
     # -- world management ----------------------------------------------------------------------
@@ -169,14 +174,18 @@ class Simulator:
         guard = self._force_guard
         if guard_force_n is None:
             guard.reset()
+        else:
+            guard.watch(guard_force_n, m.opt.timestep)
+        hot = self._hot_loop()
+        if hot is not None:  # the same steps, compiled (physics/hot_loop.py)
+            self._physics_steps += n_steps
+            return hot.advance(n_steps, guard_force_n)
         if guard_force_n is None and self.skewer.is_idle(d):
             self.skewer.apply(d)  # clears any force left from the last active step
             mujoco.mj_step(m, d, n_steps)
             self._physics_steps += n_steps
             return None, False
         apply = self.skewer.apply
-        if guard_force_n is not None:
-            guard.watch(guard_force_n, m.opt.timestep)
         for _ in range(n_steps):
             apply(d)
             mujoco.mj_step(m, d)
@@ -186,6 +195,18 @@ class Simulator:
         if guard_force_n is None:
             return None, False
         return guard.peak, guard.tripped
+
+    def _hot_loop(self) -> HotLoop | None:
+        """The compiled per-step loop of the current world, or None where the Python reference
+        runs: the library is not built, ``BITEBAND_HOT_LOOP=python``, ``compiled`` is False,
+        or something has wrapped the skewer model's ``apply`` to watch every step."""
+        if not (self.compiled and hot_loop_available()) or "apply" in vars(self.skewer):
+            return None
+        hot = self._hot
+        if hot is None or hot.skewer is not self.skewer or hot.data is not self.data:
+            hot = self._hot = HotLoop(self.model, self.data, self.skewer, self.ft,
+                                      self._force_guard, self._act, self._qadr)
+        return hot
 
     def warnings(self) -> dict[str, int]:
         """MuJoCo warning counters that fired (name -> count); empty when clean."""

@@ -54,6 +54,12 @@ class ForceTorqueSensor:
             out += self._rng.standard_normal(6) * self._noise
         return out
 
+    def standard_normals(self, n_reads: int) -> np.ndarray | None:
+        """The noise draws the next ``n_reads`` reads would take, (n_reads, 6) standard
+        normals in draw order (for the compiled hot loop, ``physics/hot_loop.py``); None when
+        the sensor is noiseless (it draws nothing)."""
+        return self._rng.standard_normal((n_reads, 6)) if self._noisy else None
+
     def own_weight(self, data: mujoco.MjData) -> np.ndarray:
         """What the fork's own weight makes the sensor read at the current orientation. (6,)"""
         R = data.site_xmat[self._site].reshape(3, 3)
