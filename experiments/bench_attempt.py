@@ -15,8 +15,13 @@ wall per attempt and an overhead ratio under 2.
 The bare steps are an approximation of the physical limit: with the controls held the arm stays
 at its start pose and the fork touches nothing, so contact counts differ from the attempt's.
 
+Each attempt runs twice by default, interleaved: on the Python reference of the per-step loop
+and on the compiled hot loop (``physics/hot_loop.py``); the two tables and the ratio of their
+wall times are printed.
+
 Usage:  MUJOCO_GL=egl python experiments/bench_attempt.py [--seed 0] [--food apple]
-            [--repeats 1] [--pin-cpu N] [--out runs/bench_attempt]
+            [--repeats 1] [--pin-cpu N] [--hot-loop {python,compiled,both}]
+            [--out runs/bench_attempt]
 Writes (with ``--out``) ``config.json`` and ``results.json``, each atomically.
 """
 
@@ -39,12 +44,14 @@ from biteband_sim.actions import ACTIONS
 from biteband_sim.atomic import atomic_write
 from biteband_sim.errors import ConfigError
 from biteband_sim.foods import FOOD_NAMES, get_food
+from biteband_sim.physics.hot_loop import available as hot_loop_available
 from biteband_sim.runner.simulator import Simulator
 from biteband_sim.seed import seed_arg
 
 # Goals of issue 2, section 8.
 GOAL_WALL_S_PER_ATTEMPT = 0.5
 GOAL_OVERHEAD_RATIO = 2.0
+HOT_LOOPS = ("python", "compiled")
 
 
 @dataclass(frozen=True)
@@ -56,14 +63,20 @@ class BenchConfig:
         food: a modelled food name.
         repeats: attempts per strategy (each on a fresh Simulator); the table reports means.
         pin_cpu: pin the process to this CPU (one core, as the goal states), or None.
+        hot_loops: the per-step loops to time, each attempt run once with each, interleaved:
+            "python" (the reference) and "compiled" (``physics/hot_loop.py``).
     """
 
     seed: int = 0
     food: str = "apple"
     repeats: int = 1
     pin_cpu: int | None = None
+    hot_loops: tuple[str, ...] = HOT_LOOPS
 
     def __post_init__(self) -> None:
+        bad = [h for h in self.hot_loops if h not in HOT_LOOPS]
+        if bad or not self.hot_loops:
+            raise ConfigError(f"hot loops must be among {', '.join(HOT_LOOPS)}, got {bad or 'none'}")
         get_food(self.food)  # raises InvalidChoice naming the modelled foods
         if self.repeats < 1:
             raise ConfigError(f"repeats must be >= 1, got {self.repeats}")
@@ -77,6 +90,7 @@ class Measurement:
 
     action: str
     repeat: int
+    hot_loop: str
     construction_s: float
     attempt_wall_s: float
     sim_time_s: float
@@ -109,11 +123,15 @@ def _bare_steps_s(model: mujoco.MjModel, qpos: np.ndarray, qvel: np.ndarray, ctr
     return time.perf_counter() - start
 
 
-def measure(cfg: BenchConfig, action_index: int, repeat: int) -> Measurement:
-    """Build a Simulator, run one attempt with ACTIONS[action_index], then its bare steps."""
+def measure(cfg: BenchConfig, action_index: int, repeat: int, hot_loop: str) -> Measurement:
+    """Build a Simulator, run one attempt with ACTIONS[action_index] on the ``hot_loop``, then
+    its bare steps."""
     action = ACTIONS[action_index]
     start = time.perf_counter()
     sim = Simulator(cfg.food, cfg.seed)
+    sim.compiled = hot_loop == "compiled"
+    if sim.compiled and not hot_loop_available():
+        raise ConfigError("the compiled hot loop is not built (pip install -e .)")
     construction_s = time.perf_counter() - start
     # The attempt may replace the item (a new model) when it ends: keep the one it ran on.
     model = sim.model
@@ -124,7 +142,7 @@ def measure(cfg: BenchConfig, action_index: int, repeat: int) -> Measurement:
     warnings = sim.warnings()  # of the world after the attempt (a fresh one if replaced)
     bare_s = _bare_steps_s(model, qpos, qvel, ctrl, record.physics_steps)
     return Measurement(
-        action=action.name, repeat=repeat, construction_s=construction_s,
+        action=action.name, repeat=repeat, hot_loop=hot_loop, construction_s=construction_s,
         attempt_wall_s=attempt_wall_s, sim_time_s=record.sim_time_s,
         physics_steps=record.physics_steps, bare_step_s=bare_s,
         outcome=record.outcome, reason=record.reason, warnings=warnings,
@@ -168,6 +186,17 @@ def summarise(rows: Sequence[Measurement]) -> dict[str, Any]:
     }
 
 
+def summarise_loops(rows: Sequence[Measurement]) -> dict[str, Any]:
+    """``summarise`` per hot loop, and the compiled loop's wall time over the reference's
+    (same attempts, interleaved) where both ran."""
+    out: dict[str, Any] = {h: summarise([r for r in rows if r.hot_loop == h])
+                           for h in HOT_LOOPS if any(r.hot_loop == h for r in rows)}
+    if len(out) == 2:
+        out["compiled_over_python_wall"] = (out["compiled"]["mean_attempt_wall_s"]
+                                            / out["python"]["mean_attempt_wall_s"])
+    return out
+
+
 def format_table(summary: dict[str, Any]) -> str:
     head = (f"{'action':<7} {'n':>2} {'wall s':>8} {'sim s':>7} {'sim/wall':>8} {'steps':>7} "
             f"{'bare s':>8} {'overhead':>8} {'build s':>8}  outcome")
@@ -205,7 +234,8 @@ def run(cfg: BenchConfig) -> dict[str, Any]:
     # One untimed attempt first: the IK model cache, imports and JIT-like warm-ups (page faults,
     # allocator) would otherwise land on the first strategy only.
     Simulator(cfg.food, cfg.seed).attempt(ACTIONS[0])
-    rows = [measure(cfg, i, rep) for rep in range(cfg.repeats) for i in range(len(ACTIONS))]
+    rows = [measure(cfg, i, rep, h) for rep in range(cfg.repeats) for i in range(len(ACTIONS))
+            for h in cfg.hot_loops]
     return {
         "config": asdict(cfg),
         "mujoco_version": mujoco.__version__,
@@ -213,7 +243,7 @@ def run(cfg: BenchConfig) -> dict[str, Any]:
         "load_average_1min": os.getloadavg()[0],
         "rows": [asdict(r) | {"sim_per_wall": r.sim_per_wall, "overhead_ratio": r.overhead_ratio}
                  for r in rows],
-        "summary": summarise(rows),
+        "summary": summarise_loops(rows),
     }
 
 
@@ -223,10 +253,15 @@ def parse_args(argv: Sequence[str] | None = None) -> tuple[BenchConfig, Path | N
     p.add_argument("--food", default="apple", choices=FOOD_NAMES, help="food (default %(default)s)")
     p.add_argument("--repeats", type=int, default=1, help="attempts per strategy (default %(default)s)")
     p.add_argument("--pin-cpu", type=int, default=None, help="pin the process to this CPU")
+    p.add_argument("--hot-loop", choices=(*HOT_LOOPS, "both"), default="both",
+                   help="the per-step loop to time (default %(default)s: each attempt on both, "
+                        "interleaved)")
     p.add_argument("--out", type=Path, default=None, help="run folder for config.json, results.json")
     args = p.parse_args(argv)
     try:
-        cfg = BenchConfig(seed=args.seed, food=args.food, repeats=args.repeats, pin_cpu=args.pin_cpu)
+        loops = HOT_LOOPS if args.hot_loop == "both" else (args.hot_loop,)
+        cfg = BenchConfig(seed=args.seed, food=args.food, repeats=args.repeats,
+                          pin_cpu=args.pin_cpu, hot_loops=loops)
     except ConfigError as exc:
         p.error(str(exc))
     return cfg, args.out
@@ -238,7 +273,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         out.mkdir(parents=True, exist_ok=True)  # fail before the minutes of work, not after
         _write_json_atomic(out / "config.json", asdict(cfg))
     result = run(cfg)
-    print(format_table(result["summary"]))
+    summary = result["summary"]
+    for hot_loop in cfg.hot_loops:
+        print(f"-- {hot_loop} hot loop")
+        print(format_table(summary[hot_loop]))
+    if "compiled_over_python_wall" in summary:
+        print(f"compiled / python wall per attempt: {summary['compiled_over_python_wall']:.3f}")
     print(f"(load average {result['load_average_1min']:.2f} on CPUs {result['cpus_available']})")
     if out is not None:
         _write_json_atomic(out / "results.json", result)

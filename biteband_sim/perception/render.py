@@ -69,6 +69,10 @@ class RGBDFrame:
     R_world_camera: np.ndarray
 
 
+# Make each renderer's offscreen buffer its image's size (False: the model's, as before).
+FIT_OFFSCREEN_BUFFER = True
+
+
 class WristRGBDRenderer:
     """Renders RGB + metric depth in one pass and a reduced-resolution segmentation.
 
@@ -102,13 +106,24 @@ class WristRGBDRenderer:
         self._camera_id = self._cam.fixedcamid
         # Multisample anti-aliasing is fixed when the context is made: software rendering
         # (llvmpipe) spends most of a frame on 4x MSAA, so perception renders without it.
-        samples = model.vis.quality.offsamples
+        # The offscreen buffer is made as large as the model asks (1280 x 720, for recordings)
+        # and the shadow map 2048^2: a context for this renderer's image alone, and a 1-texel
+        # shadow map where there are no shadows, is made in a fraction of the time and renders
+        # the same pixels (tests/perception/test_render.py).
+        vis = model.vis
+        kept = (vis.quality.offsamples, vis.global_.offwidth, vis.global_.offheight,
+                vis.quality.shadowsize)
         if not antialias:
-            model.vis.quality.offsamples = 0
+            vis.quality.offsamples = 0
+        if FIT_OFFSCREEN_BUFFER:
+            vis.global_.offwidth, vis.global_.offheight = self._width, self._height
+            if not shadows:
+                vis.quality.shadowsize = 1
         try:
             self._ctx = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50)
         finally:
-            model.vis.quality.offsamples = samples
+            (vis.quality.offsamples, vis.global_.offwidth, vis.global_.offheight,
+             vis.quality.shadowsize) = kept
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._ctx)
         self._ctx.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
         self._shadows = bool(shadows)

@@ -105,6 +105,8 @@ def _library() -> ctypes.CDLL | None:
     lib.bb_advance.argtypes = [_P] * 7 + [_I, _I]
     lib.bb_apply.restype = None
     lib.bb_apply.argtypes = [_P] * 6
+    lib.bb_read_ft.restype = None
+    lib.bb_read_ft.argtypes = [_P] * 3
     lib.bb_struct_sizes.restype = _I
     lib.bb_struct_sizes.argtypes = [_I]
     for which, struct in enumerate(_STRUCTS):
@@ -242,6 +244,15 @@ class HotLoop:
         self._lib.bb_apply(self.model._address, self.data._address, ctypes.byref(s),
                            *self._args)
         _skewer_out(s, self.skewer)
+
+    def read_ft(self) -> np.ndarray:
+        """One tared F/T reading (``ForceTorqueSensor.read``), compiled. (6,)"""
+        g, out = self._sensor, np.empty(6)
+        g.bias[:] = self._ft._bias.tolist()
+        noise = self._ft.standard_normals(1)
+        g.noise = 0 if noise is None else _ptr(noise)
+        self._lib.bb_read_ft(self.data._address, ctypes.byref(g), _ptr(out))
+        return out
 
     def advance(self, n_steps: int, guard_force_n: float | None) -> tuple[np.ndarray | None,
                                                                           bool]:

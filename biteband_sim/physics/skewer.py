@@ -253,16 +253,16 @@ class SkewerModel:
     # -- queries -----------------------------------------------------------------------------
     @property
     def tines_pierced(self) -> int:
-        return int(self.inserted.sum())
+        return self._n_inserted  # kept equal to the count of ``inserted``
 
     @property
     def tines_touching(self) -> int:
-        return int((self.touching | self.inserted).sum())
+        return int(np.count_nonzero(self.touching | self.inserted))
 
     @property
     def tines_touched(self) -> int:
         """Distinct tines that have touched the item since ``reset_contacts`` (0..4)."""
-        return int((self.ever_touched | self.inserted).sum())
+        return int(np.count_nonzero(self.ever_touched | self.inserted))
 
     @property
     def last_hold_load(self) -> np.ndarray | None:

@@ -90,7 +90,7 @@ class ControlLoop:
         """Observe the world and step the state machine; the tick's recorder calls follow."""
         sim, d = self._sim, self._sim.data
         # While a force threshold is watched the machine sees the tick's peak sample.
-        wrench = self._peak_wrench if self._peak_wrench is not None else sim.ft.read(d)
+        wrench = self._peak_wrench if self._peak_wrench is not None else sim.read_wrench()
         obs = sim.observer.observe(d, wrench, self._reached, self.planning_error)
         command = self._primitive.step(obs)
         self._log_tick(wrench, command)

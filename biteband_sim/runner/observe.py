@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -26,7 +28,7 @@ class SceneObserver:
         self._food = m.body(n.food_body).id
         self._food_geoms = frozenset(m.geom(g).id for g in n.food_geoms)
         self._support_geoms = frozenset(m.geom(g).id for g in n.support_geoms)
-        self._plate_centre = np.asarray(scene.plate_centre_xy_m, dtype=float)
+        self._plate_centre = tuple(float(v) for v in scene.plate_centre_xy_m)
         self._plate_z = scene.plate_surface_z_m
 
     def item_on_support(self, data: mujoco.MjData) -> bool:
@@ -41,9 +43,11 @@ class SceneObserver:
         return False
 
     def item_left_plate(self, data: mujoco.MjData) -> bool:
-        pos = data.xpos[self._food]
-        off_xy = np.linalg.norm(pos[:2] - self._plate_centre) > PLATE_ESCAPE_RADIUS_M
-        return bool(off_xy or pos[2] < self._plate_z - PLATE_ESCAPE_DROP_M)
+        x, y, z = data.xpos[self._food].tolist()
+        cx, cy = self._plate_centre
+        # sqrt of the sum of squares, as np.linalg.norm computes a 2-vector's length
+        off_xy = math.sqrt((x - cx) * (x - cx) + (y - cy) * (y - cy)) > PLATE_ESCAPE_RADIUS_M
+        return bool(off_xy or z < self._plate_z - PLATE_ESCAPE_DROP_M)
 
     def tool_pos_m(self, data: mujoco.MjData) -> np.ndarray:
         return data.site_xpos[self._tool_site].copy()

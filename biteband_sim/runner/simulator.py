@@ -196,6 +196,12 @@ class Simulator:
             return None, False
         return guard.peak, guard.tripped
 
+    def read_wrench(self) -> np.ndarray:
+        """The F/T sensor's tared reading now (``ForceTorqueSensor.read``), compiled where the
+        hot loop runs. (6,)"""
+        hot = self._hot_loop()
+        return self.ft.read(self.data) if hot is None else hot.read_ft()
+
     def _hot_loop(self) -> HotLoop | None:
         """The compiled per-step loop of the current world, or None where the Python reference
         runs: the library is not built, ``BITEBAND_HOT_LOOP=python``, ``compiled`` is False,

@@ -39,6 +39,10 @@ class AttemptWorld(Protocol):
         """(n_joints,) the arm's joint angles [rad], a view into ``data.qpos``."""
         ...
 
+    def read_wrench(self) -> np.ndarray:
+        """(6,) the F/T sensor's tared reading now [N, N m]."""
+        ...
+
     def _advance_physics(self, n_steps: int, guard_force_n: float | None = None
                          ) -> tuple[np.ndarray | None, bool]:
         """Step the physics; with a guard, the tick's peak filtered wrench and whether the

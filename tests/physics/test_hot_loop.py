@@ -215,3 +215,20 @@ def test_python_can_be_forced_by_the_environment(monkeypatch):
     sim = Simulator("apple", 0)
     sim._step_for(0.01)
     assert sim._hot is None
+
+
+def test_the_compiled_wrench_reading_is_the_sensors():
+    sim = Simulator("apple", 3)
+    sim._step_for(0.05)
+    sim.ft.tare(sim.data, samples=3)
+    sim._step_for(0.05)
+    hot = sim._hot_loop()
+    assert hot is not None
+    state = copy.deepcopy(sim.ft._rng.bit_generator.state)
+    reference = sim.ft.read(sim.data)
+    after_reference = copy.deepcopy(sim.ft._rng.bit_generator.state)
+    sim.ft._rng.bit_generator.state = state
+    compiled = hot.read_ft()
+    assert sim.ft._rng.bit_generator.state == after_reference  # the same noise drawn
+    np.testing.assert_allclose(compiled, reference, rtol=0, atol=1e-12)
+    assert np.abs(reference).max() > 0  # noisy, not trivially zero

@@ -29,6 +29,9 @@ void bb_apply(mjModel* m, mjData* d, bb_skewer* s, const bb_item* item,
   bb_skewer_apply(m, d, s, item, mat, c);
 }
 
+/* One tared F/T reading (the sensor's first noise draw, if noisy). */
+void bb_read_ft(const mjData* d, const bb_sensor* g, double out[6]) { bb_ft_read(d, g, 0, out); }
+
 /* sizeof of the structs, for the ctypes mirror's check: 0 constants, 1 item, 2 material,
  * 3 skewer, 4 sensor. */
 int64_t bb_struct_sizes(int64_t which) {

@@ -123,6 +123,7 @@ int64_t bb_advance(mjModel* m, mjData* d, bb_skewer* s, const bb_item* item,
                    int64_t n_steps, int64_t guarded);
 void bb_apply(mjModel* m, mjData* d, bb_skewer* s, const bb_item* item,
               const bb_material* mat, const bb_constants* c);
+void bb_read_ft(const mjData* d, const bb_sensor* g, double out[6]);
 int64_t bb_struct_sizes(int64_t which);
 
 #endif
