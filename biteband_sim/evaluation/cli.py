@@ -13,11 +13,38 @@ from biteband_sim.cli_support import (ALL, EXIT_OK, action_list, add_json, add_n
                                       add_seed, add_workers, backend_of, choice_list, csv_list,
                                       fail)
 from biteband_sim.errors import BitebandError, ConfigError, InvalidChoice
+from biteband_sim.evaluation.partial_results import SUFFIX, PartialResults
 from biteband_sim.foods import FOOD_NAMES
 
 
+def _partial(args: argparse.Namespace, command: str, config: dict[str, object]) -> PartialResults | None:
+    """The opened partial-results file beside ``--out`` (None without ``--out``).
+
+    Raises:
+        ConfigError: ``--resume`` without ``--out``.
+        PartialResultsError: see ``evaluation.partial_results``.
+    """
+    resume = args.resume or args.resume_any_code
+    if args.out is None:
+        if resume:
+            raise ConfigError(f"--resume needs --out (the finished trials are kept in OUT{SUFFIX})")
+        return None
+    partial = PartialResults(args.out, command, config)
+    partial.open(resume, args.force, args.resume_any_code)
+    return partial
+
+
+def _save(args: argparse.Namespace, payload: dict[str, object], partial: PartialResults | None) -> None:
+    """Write ``--out`` (atomically), then drop the partial results it now holds."""
+    if args.out is not None:
+        write_text_atomic(args.out, json.dumps(payload, indent=1) + "\n")
+    if partial is not None:
+        partial.remove()
+
+
 def _run_success_table(args: argparse.Namespace) -> int:
-    from biteband_sim.evaluation.success_table import TableConfig, format_table, run_success_table
+    from biteband_sim.evaluation.success_table import (TableConfig, format_table, partial_config,
+                                                       run_success_table)
 
     try:
         foods = choice_list(args.foods, "food", FOOD_NAMES)
@@ -32,19 +59,20 @@ def _run_success_table(args: argparse.Namespace) -> int:
                              workers=args.workers, real_backgrounds=backgrounds,
                              background=background)
         backend = backend_of(args)
+        partial = _partial(args, "success-table", partial_config(config))
     except BitebandError as exc:
         return fail(exc)
-    table = run_success_table(config, progress=not args.no_progress, backend=backend)
+    table = run_success_table(config, progress=not args.no_progress, backend=backend,
+                              partial=partial)
     payload = table.to_json_dict()
     text = json.dumps(payload, indent=1) if args.json else format_table(table)
     print(text)
-    if args.out is not None:
-        write_text_atomic(args.out, json.dumps(payload, indent=1) + "\n")
+    _save(args, payload, partial)
     return EXIT_OK
 
 
 def _run_stress(args: argparse.Namespace) -> int:
-    from biteband_sim.evaluation.stress import StressConfig, run_stress
+    from biteband_sim.evaluation.stress import StressConfig, partial_config, run_stress
 
     try:
         foods = choice_list(args.foods, "food", FOOD_NAMES)
@@ -53,9 +81,10 @@ def _run_stress(args: argparse.Namespace) -> int:
         config = StressConfig(attempts=args.attempts, seed=args.seed, workers=args.workers,
                               foods=foods, backgrounds=backgrounds)
         backend = backend_of(args)
+        partial = _partial(args, "stress", partial_config(config))
     except BitebandError as exc:
         return fail(exc)
-    report = run_stress(config, progress=not args.no_progress, backend=backend)
+    report = run_stress(config, progress=not args.no_progress, backend=backend, partial=partial)
     if args.json:
         print(json.dumps(report, indent=1))
     else:
@@ -68,9 +97,21 @@ def _run_stress(args: argparse.Namespace) -> int:
                 print(f"  {b}: " + ", ".join(f"{k}={v}" for k, v in sorted(counts.items())))
         for p in report["problems"][:20]:
             print(f"problem: {p}")
-    if args.out is not None:
-        write_text_atomic(args.out, json.dumps(report, indent=1) + "\n")
+    _save(args, report, partial)
     return EXIT_OK
+
+
+def _add_resume(parser: argparse.ArgumentParser) -> None:
+    """``--resume``, ``--force``, ``--resume-any-code``: what to do with ``OUT.partial.jsonl``."""
+    parser.add_argument("--resume", action="store_true",
+                        help=f"finish an interrupted run of the same command: reuse the trials "
+                             f"kept in OUT{SUFFIX}, run the rest (needs --out)")
+    parser.add_argument("--force", action="store_true",
+                        help=f"start over, deleting the partial results OUT{SUFFIX} of an "
+                             "interrupted run")
+    parser.add_argument("--resume-any-code", action="store_true",
+                        help="--resume even when the partial results were written by other code "
+                             "(another package version or source hash)")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -100,7 +141,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                    help=f"real rows to compare with: one of {', '.join(BACKGROUNDS)}, or all "
                         f"(default: the rows of --background)")
     add_json(p, "the table")
-    p.add_argument("--out", type=Path, help="also write the JSON to this file (atomically)")
+    p.add_argument("--out", type=Path,
+                   help=f"also write the JSON to this file (atomically); finished trials are "
+                        f"kept in OUT{SUFFIX} until it is written")
+    _add_resume(p)
     add_no_progress(p)
     p.set_defaults(func=_run_success_table)
 
@@ -122,7 +166,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
                    help=f"comma-separated backgrounds to draw from, or all: "
                         f"{', '.join(BACKGROUNDS)} (default isolated)")
     add_json(s, "the report")
-    s.add_argument("--out", type=Path, help="also write the JSON report to this file")
+    s.add_argument("--out", type=Path,
+                   help=f"also write the JSON report to this file (atomically); finished "
+                        f"attempts are kept in OUT{SUFFIX} until it is written")
+    _add_resume(s)
     add_no_progress(s)
     s.set_defaults(func=_run_stress)
 

@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import traceback
 from dataclasses import asdict, dataclass, field
+from typing import Any
 
 import mujoco
 import numpy as np
 
 from biteband_sim.actions import ACTIONS, N_ACTIONS
 from biteband_sim.errors import ConfigError
+from biteband_sim.evaluation.partial_results import PartialResults, map_resumable
 from biteband_sim.foods import FOOD_NAMES
 from biteband_sim.primitives.types import Outcome
 from biteband_sim.runner.simulator import AttemptConfig, Simulator
@@ -24,7 +26,7 @@ from biteband_sim.scene.background import check_background, depth_below_dome_m, 
 from biteband_sim.scene.environment import PLATE_WELL_RADIUS_M
 from biteband_sim.scene.fork import tine_tips_in_fork_m
 from biteband_sim.seed import check_seed
-from biteband_sim.worker_pool import LOCAL, Backend, map_trials
+from biteband_sim.worker_pool import LOCAL, Backend
 
 # A tip or an item centre deeper than this below the plate's surface, inside the well, is in
 # the ceramic: contact penetration of a few tenths of a mm is normal, a millimetre is not.
@@ -71,6 +73,13 @@ class StressResult:
         out = asdict(self)
         out["outcome"] = "" if self.outcome is None else self.outcome.value
         return out
+
+    @classmethod
+    def from_json_dict(cls, data: dict[str, Any]) -> StressResult:
+        """The result ``to_json_dict`` wrote (as a partial-results file keeps it)."""
+        fields = dict(data)
+        fields["outcome"] = Outcome(fields["outcome"]) if fields["outcome"] else None
+        return cls(**fields)
 
 
 class _Monitor:
@@ -165,13 +174,20 @@ def _one(args: tuple[int, int, tuple[str, ...], tuple[str, ...]]) -> StressResul
     return res
 
 
-def run_stress(config: StressConfig, progress: bool = True,
-               backend: Backend = LOCAL) -> dict[str, object]:
+def partial_config(config: StressConfig) -> dict[str, object]:
+    """What determines the attempts (the worker count does not)."""
+    return {k: v for k, v in asdict(config).items() if k != "workers"}
+
+
+def run_stress(config: StressConfig, progress: bool = True, backend: Backend = LOCAL,
+               partial: PartialResults | None = None) -> dict[str, object]:
     """Run the attempts (on ``backend``); return counts and the offending attempts
-    (JSON-ready)."""
-    results = map_trials(_one, [(i, config.seed, config.foods, config.backgrounds)
-                                for i in range(config.attempts)],
-                         config.workers, "stress", progress, backend=backend)
+    (JSON-ready). With ``partial`` (opened), the attempts it holds (keyed by their index) are
+    reused and each fresh one is appended to it as it finishes."""
+    items = [(i, config.seed, config.foods, config.backgrounds) for i in range(config.attempts)]
+    results = map_resumable(_one, items, [str(i) for i in range(config.attempts)], partial,
+                            StressResult.to_json_dict, StressResult.from_json_dict,
+                            config.workers, "stress", progress, backend)
     bad = [r.to_json_dict() for r in results if r.crash or r.non_finite or r.warnings
            or r.item_tunnelled or r.tines_in_plate or not r.reason]
     outcomes: dict[str, int] = {}

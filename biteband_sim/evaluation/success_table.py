@@ -21,12 +21,13 @@ from biteband_sim.actions import ACTION_NAMES, ACTIONS
 from biteband_sim.backgrounds import BACKGROUNDS, check_background
 from biteband_sim.calibration import RealRates, load_real_rates
 from biteband_sim.errors import ConfigError, InvalidChoice
+from biteband_sim.evaluation.partial_results import PartialResults, map_resumable
 from biteband_sim.evaluation.proportions import wilson_interval
 from biteband_sim.evaluation.trials import TrialSpec, run_trial
 from biteband_sim.foods import FOOD_NAMES
 from biteband_sim.primitives.types import Outcome
 from biteband_sim.seed import check_seed
-from biteband_sim.worker_pool import LOCAL, Backend, map_trials
+from biteband_sim.worker_pool import LOCAL, Backend
 
 OUTCOMES: tuple[Outcome, ...] = tuple(Outcome)  # success, failure, discarded: the JSON's key order
 
@@ -126,15 +127,32 @@ def _outcome_and_reason(spec: TrialSpec) -> tuple[Outcome, str]:
     return Outcome(record.outcome), record.reason
 
 
+def trial_key(spec: TrialSpec) -> str:
+    """A trial's identity in a partial-results file: ``food:action:background:trial``."""
+    return f"{spec.food}:{ACTION_NAMES[spec.action_id]}:{spec.background}:{spec.trial}"
+
+
+def partial_config(config: TableConfig) -> dict[str, object]:
+    """What determines the table's trials (the worker count does not)."""
+    return {k: v for k, v in asdict(config).items() if k != "workers"}
+
+
+def _decode(value: list[str]) -> tuple[Outcome, str]:
+    return Outcome(value[0]), value[1]
+
+
 def run_success_table(config: TableConfig, progress: bool = True,
-                      real: RealRates | None = None, backend: Backend = LOCAL) -> SuccessTable:
+                      real: RealRates | None = None, backend: Backend = LOCAL,
+                      partial: PartialResults | None = None) -> SuccessTable:
     """Run every trial (in parallel when ``config.workers`` > 1, or on ``backend``) and
-    tabulate."""
+    tabulate. With ``partial`` (opened), the trials it holds are reused and each fresh one is
+    appended to it as it finishes."""
     ids = {a.name: a.action_id for a in ACTIONS}
     specs = [TrialSpec(f, ids[a], t, config.seed, config.background)
              for f in config.foods for a in config.actions for t in range(config.trials)]
-    results = map_trials(_outcome_and_reason, specs, config.workers, "success-table", progress,
-                         backend=backend)
+    results = map_resumable(_outcome_and_reason, specs, [trial_key(s) for s in specs], partial,
+                            lambda r: [r[0].value, r[1]], _decode, config.workers,
+                            "success-table", progress, backend)
     counts = {f: {a: {o: 0 for o in OUTCOMES} for a in config.actions} for f in config.foods}
     reasons: dict[str, dict[str, dict[str, int]]] = {
         f: {a: {} for a in config.actions} for f in config.foods}

@@ -174,3 +174,28 @@ def test_stress_cli_names_the_seed_in_its_one_line_error(capsys):
     assert main(["stress", "--attempts", "1", "--seed", "-4"]) == 2
     assert capsys.readouterr().err.strip().splitlines() == [
         "biteband: error: seed must be an integer >= 0, got -4"]
+
+
+def test_a_stress_result_survives_its_json_round_trip():
+    from biteband_sim.evaluation.stress import StressResult
+    from biteband_sim.primitives.types import Outcome
+
+    for r in (StressResult(3, "kiwi", "TA-0", 12, "wall", Outcome.FAILURE, "slip", warnings={"ncon": 2},
+                           max_tip_depth_m=0.1 + 0.2),
+              StressResult(4, "kiwi", "TA-0", 13, crash="ValueError: x")):
+        assert StressResult.from_json_dict(r.to_json_dict()) == r
+
+
+@pytest.mark.slow
+def test_a_stress_run_whose_driver_is_killed_resumes_to_the_undisturbed_report(tmp_path, kill_when):
+    out = tmp_path / "stress.json"
+    partial = tmp_path / "stress.json.partial.jsonl"
+    args = ["stress", "--attempts", "3", "--seed", "2", "--foods", "banana,kiwi", "--json",
+            "--no-progress", "--out"]
+    kill_when([*args, str(out)],
+              lambda: partial.is_file() and len(partial.read_text().splitlines()) >= 2)
+    assert not out.exists() and len(partial.read_text().splitlines()) - 1 in (1, 2, 3)
+    assert main([*args, str(out), "--resume"]) == 0
+    assert not partial.exists()
+    assert main([*args, str(tmp_path / "whole.json")]) == 0
+    assert out.read_text() == (tmp_path / "whole.json").read_text()

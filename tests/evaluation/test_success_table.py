@@ -109,3 +109,75 @@ def test_a_negative_seed_is_refused_in_one_line_before_any_attempt(capsys, monke
     assert err == ["biteband: error: seed must be an integer >= 0, got -3"]
     with pytest.raises(ConfigError, match="integer >= 0"):
         TableConfig(foods=("apple",), seed=-1)
+
+
+def _scripted(spec):
+    """A stand-in for one physical trial: the outcome from the trial's seed, no physics."""
+    from biteband_sim.primitives.types import Outcome
+
+    return (Outcome.SUCCESS if spec.seed % 3 else Outcome.FAILURE), f"scripted:{spec.seed % 7}"
+
+
+def test_an_interrupted_table_resumes_from_its_partial_results(tmp_path, monkeypatch, capsys):
+    import biteband_sim.evaluation.success_table as success_table
+
+    out = tmp_path / "table.json"
+    args = ["success-table", "--foods", "apple,kiwi", "--actions", "VS-0,TA-90", "--trials", "3",
+            "--json", "--no-progress"]
+    monkeypatch.setattr(success_table, "_outcome_and_reason", _scripted)
+    assert main([*args, "--out", str(tmp_path / "whole.json")]) == 0
+    ran = []
+
+    def dies_after_five(spec):
+        if len(ran) == 5:
+            raise KeyboardInterrupt
+        ran.append(spec)
+        return _scripted(spec)
+
+    monkeypatch.setattr(success_table, "_outcome_and_reason", dies_after_five)
+    with pytest.raises(KeyboardInterrupt):
+        main([*args, "--out", str(out)])
+    partial = tmp_path / "table.json.partial.jsonl"
+    assert len(partial.read_text().splitlines()) == 1 + 5 and not out.exists()
+    assert main([*args, "--out", str(out)]) == 2  # neither --resume nor --force
+    assert "--resume to finish it or --force" in capsys.readouterr().err
+    monkeypatch.setattr(success_table, "_outcome_and_reason",
+                        lambda spec: ran.append(spec) or _scripted(spec))
+    assert main([*args, "--out", str(out), "--resume"]) == 0
+    assert len(ran) == 5 + 7 and not partial.exists()  # only the 7 missing trials ran
+    assert out.read_text() == (tmp_path / "whole.json").read_text()
+
+
+def test_resume_needs_out_and_a_partial_file_of_the_same_table(tmp_path, monkeypatch, capsys):
+    import biteband_sim.evaluation.success_table as success_table
+
+    monkeypatch.setattr(success_table, "_outcome_and_reason", _scripted)
+    assert main(["success-table", "--foods", "apple", "--resume"]) == 2
+    assert "--resume needs --out" in capsys.readouterr().err
+    out = str(tmp_path / "t.json")
+    from biteband_sim.evaluation.partial_results import PartialResults
+
+    PartialResults(tmp_path / "t.json", "success-table", {"other": 1}).open(False, False)
+    assert main(["success-table", "--foods", "apple", "--out", out, "--resume"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "different success-table run" in err[0] and "--force" in err[0]
+    assert main(["success-table", "--foods", "apple", "--trials", "1", "--out", out,
+                 "--force", "--no-progress"]) == 0
+    assert not (tmp_path / "t.json.partial.jsonl").exists()
+
+
+@pytest.mark.slow
+def test_a_table_whose_driver_is_killed_resumes_to_the_undisturbed_table(tmp_path, kill_when,
+                                                                         capsys):
+    out = tmp_path / "table.json"
+    partial = tmp_path / "table.json.partial.jsonl"
+    args = ["success-table", "--foods", "apple", "--actions", "VS-0,TA-0", "--trials", "2",
+            "--seed", "3", "--json", "--no-progress", "--out"]
+    kill_when([*args, str(out)],
+              lambda: partial.is_file() and len(partial.read_text().splitlines()) >= 2)
+    assert not out.exists()
+    kept = len(partial.read_text().splitlines()) - 1
+    assert main([*args, str(out), "--resume"]) == 0
+    assert not partial.exists() and 1 <= kept < 4
+    assert main([*args, str(tmp_path / "whole.json")]) == 0
+    assert out.read_text() == (tmp_path / "whole.json").read_text()
