@@ -50,3 +50,35 @@ def test_a_task_that_raises_ends_the_ray_run_with_its_error():
 
     with pytest.raises(TypeError):
         map_trials(abs, [1, "x"], 2, "t", progress=False, backend=Backend("ray"))
+
+
+def _dies_on_its_first_try(item):
+    """``-x``; the first try of item 2 kills its own worker process (SIGKILL, as the OOM killer
+    or an operator would), which a marker file beside the item remembers."""
+    import os
+    import signal
+    from pathlib import Path
+
+    x, marker = item
+    if x == 2 and not Path(marker).exists():
+        Path(marker).touch()
+        os.kill(os.getpid(), signal.SIGKILL)
+    return -x
+
+
+@pytest.mark.slow
+def test_a_ray_worker_killed_mid_run_is_retried_and_the_run_ends_with_the_same_results(tmp_path):
+    import sys
+
+    import ray.cloudpickle
+
+    from biteband_sim.worker_pool import Backend
+
+    ray.cloudpickle.register_pickle_by_value(sys.modules[__name__])  # workers cannot import tests/
+    marker = str(tmp_path / "killed-once")
+    items = [(x, marker) for x in range(5)]
+    seen = []
+    out = map_trials(_dies_on_its_first_try, items, 2, "t", progress=False,
+                     on_result=lambda i, r: seen.append((i, r)), backend=Backend("ray"))
+    assert (tmp_path / "killed-once").exists()  # a worker did die
+    assert out == [0, -1, -2, -3, -4] and seen == list(enumerate(out))

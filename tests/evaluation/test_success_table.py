@@ -181,3 +181,58 @@ def test_a_table_whose_driver_is_killed_resumes_to_the_undisturbed_table(tmp_pat
     assert not partial.exists() and 1 <= kept < 4
     assert main([*args, str(tmp_path / "whole.json")]) == 0
     assert out.read_text() == (tmp_path / "whole.json").read_text()
+
+
+def _descends_from_this_process(pid: int) -> bool:
+    import os
+
+    while pid > 1:
+        try:
+            with open(f"/proc/{pid}/stat") as handle:
+                pid = int(handle.read().rsplit(")", 1)[1].split()[1])  # the parent's pid
+        except (OSError, IndexError, ValueError):
+            return False
+        if pid == os.getpid():
+            return True
+    return False
+
+
+def _kill_a_busy_ray_worker(killed: list[int], stop) -> None:  # type: ignore[no-untyped-def]
+    """SIGKILL the first worker of this test's Ray instance seen running a task (its title
+    ``ray::_apply``); never another user's processes."""
+    import os
+    import signal
+    from pathlib import Path
+
+    while not stop.is_set() and not killed:
+        for proc in Path("/proc").glob("[0-9]*"):
+            try:
+                busy = (proc / "cmdline").read_bytes().startswith(b"ray::_apply")
+            except OSError:
+                continue
+            if busy and _descends_from_this_process(int(proc.name)):
+                os.kill(int(proc.name), signal.SIGKILL)
+                killed.append(int(proc.name))
+                return
+        stop.wait(0.05)
+
+
+@pytest.mark.slow
+def test_a_table_on_ray_whose_worker_is_killed_mid_run_is_the_undisturbed_table():
+    import threading
+
+    from biteband_sim.worker_pool import Backend
+
+    cfg = TableConfig(foods=("apple",), actions=("VS-90", "TA-0"), trials=1, seed=4, workers=2)
+    killed: list[int] = []
+    stop = threading.Event()
+    killer = threading.Thread(target=_kill_a_busy_ray_worker, args=(killed, stop))
+    killer.start()
+    try:
+        on_ray = run_success_table(cfg, progress=False, backend=Backend("ray")).to_json_dict()
+    finally:
+        stop.set()
+        killer.join()
+    assert killed, "no Ray worker was seen running a trial"
+    local = run_success_table(cfg, progress=False).to_json_dict()
+    assert json.dumps(on_ray, sort_keys=True) == json.dumps(local, sort_keys=True)
