@@ -6,6 +6,7 @@ A reader never sees a half-written file, and a crash leaves the old file (if any
 from __future__ import annotations
 
 import contextlib
+import glob
 import os
 import tempfile
 from collections.abc import Iterator
@@ -53,6 +54,22 @@ def atomic_write(path: str | Path, mode: str = "wb") -> Iterator[IO]:  # type: i
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+
+
+def temp_files(path: str | Path) -> list[Path]:
+    """The temp files that atomic writes of ``path`` killed before their rename left beside
+    it (``.NAME.*.tmp``, as ``atomic_write`` names them)."""
+    target = Path(path)
+    parent = target.parent if str(target.parent) else Path(".")
+    return sorted(parent.glob(f".{glob.escape(target.name)}.*.tmp"))
+
+
+def remove_temp_files(path: str | Path) -> list[Path]:
+    """Delete ``temp_files(path)``; returns what was removed."""
+    removed = temp_files(path)
+    for tmp in removed:
+        tmp.unlink(missing_ok=True)
+    return removed
 
 
 def write_text_atomic(path: str | Path, text: str) -> None:

@@ -16,6 +16,9 @@ index for the stress test). The file goes once OUT is written. Policy, checked b
   rest run. A torn last line (the process died while writing it) is dropped; the file is
   rewritten atomically without it before new lines are appended.
 
+Temp files of atomic writes of OUT or of the partial file that a killed run left
+(``.NAME.*.tmp``) are deleted when the next run opens the file.
+
 A trial is a pure function of its identity and the configuration, so the resumed study's
 result is the one an undisturbed run gives.
 """
@@ -29,7 +32,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, TypeVar
 
-from biteband_sim.atomic import atomic_write
+from biteband_sim.atomic import atomic_write, remove_temp_files
 from biteband_sim.code_version import CodeIdentity, code_identity
 from biteband_sim.errors import BitebandError
 from biteband_sim.worker_pool import LOCAL, Backend, map_trials
@@ -71,6 +74,7 @@ class PartialResults:
     """
 
     def __init__(self, out: Path, command: str, config: dict[str, Any]) -> None:
+        self.out = Path(out)
         self.path = partial_path(out)
         self.command = command
         self.config = config
@@ -80,9 +84,13 @@ class PartialResults:
     def open(self, resume: bool, force: bool, any_code: bool = False) -> dict[str, Any]:
         """Apply the policy, (re)write the file's header and valid lines; returns ``done``.
 
+        Temp files that a killed atomic write of the output or of this file left are deleted.
+
         Raises:
             PartialResultsError: see the module docstring; an unreadable file.
         """
+        for path in (self.out, self.path):
+            remove_temp_files(path)
         header = self._header({})
         if self.path.exists() and force:
             self.path.unlink()

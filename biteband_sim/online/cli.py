@@ -67,6 +67,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     p2.add_argument("--food", required=True, help=f"unseen food: {', '.join(defaults.EXP2_FOODS)}")
     _common(p2, defaults.DEFAULT_OUT["exp2"])
     p2.add_argument("--logged", default=None, help="logged data set (.npz) with the checkpoint's features")
+    p2.add_argument("--blocks", default=None, metavar="N1,N2,N3",
+                    help="counted attempts of the three blocks: unseen food, seen food, unseen "
+                         "food again (default: the paper's 20,5,5)")
     p2.set_defaults(func=_run_exp2)
 
     b = subparsers.add_parser(
@@ -145,12 +148,34 @@ def _run_exp2(args: argparse.Namespace) -> int:
             kw["checkpoint"] = args.checkpoint
         if args.logged:
             kw["logged"] = args.logged
+        if args.blocks:
+            kw["blocks"] = _blocks(args.food, args.blocks)
         config = exp2_config(args.food, learners=csv_list(args.learners), seeds=args.seeds,
                              seed=args.seed, best_sets=args.best_sets, params=_params(args), **kw)
         args.out = Path(str(args.out).format(food=args.food))
         return config, args.out
 
     return _run_online(args, build)
+
+
+def _blocks(food: str, text: str) -> tuple[tuple[str, int], ...]:
+    """``--blocks N1,N2,N3``: the food's schedule with these counted attempts per block.
+
+    Raises:
+        InvalidChoice: an unknown food. ConfigError: not three integers >= 1.
+    """
+    from biteband_sim.errors import ConfigError, InvalidChoice
+
+    if food not in defaults.EXP2_SCHEDULES:
+        raise InvalidChoice("Experiment 2 food", food, defaults.EXP2_FOODS)
+    schedule = defaults.EXP2_SCHEDULES[food]
+    try:
+        counts = [int(n) for n in csv_list(text)]
+    except ValueError:
+        counts = []
+    if len(counts) != len(schedule) or min(counts, default=0) < 1:
+        raise ConfigError(f"--blocks takes {len(schedule)} integers >= 1 (e.g. 20,5,5), got {text!r}")
+    return tuple((f, n) for (f, _), n in zip(schedule, counts))
 
 
 def _run_best_sets(args: argparse.Namespace) -> int:

@@ -22,7 +22,8 @@ import biteband_sim
 from biteband_sim.online.best_sets import BestSetTable, load_best_sets
 from biteband_sim.online.config import ExperimentConfig, canonical_key, file_sha256
 from biteband_sim.online.errors import ExperimentInputError
-from biteband_sim.online.run_folder import FORMAT_NAME, FORMAT_VERSION, check_run_folder, write_json
+from biteband_sim.online.run_folder import (FORMAT_NAME, FORMAT_VERSION, check_run_folder,
+                                           remove_debris, write_json)
 from biteband_sim.online.trial import TrialJob, TrialResult, run_trial
 from biteband_sim.online.trial_cache import TrialCache
 from biteband_sim.worker_pool import LOCAL, Backend, map_trials
@@ -100,8 +101,11 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
     out = Path(out)
     code_fields = check_run_folder(out, key, force, resume and not force, resume_any_code)
     cache = TrialCache(out, key)
+    for folder in (out, cache.folder):
+        remove_debris(folder)  # temp files of writes a killed run did not finish
     if resume and not force and (out / "attempts.parquet").is_file() \
             and (out / "summary.json").is_file():
+        cache.clear()  # a run killed after its results, before its trials went
         return json.loads((out / "summary.json").read_text())  # complete: nothing to resume
     if not resume or force:
         cache.clear()

@@ -5,7 +5,8 @@ A folder is claimed by its ``config.json`` (format ``biteband-online-run``), who
 config plus the sha256 of the checkpoint, the logged data set and the best-set table; not the
 number of workers or the recording folder). Policy, checked before any work:
 
-* a missing or empty folder is used;
+* a missing or empty folder is used (temp files of atomic writes a killed run left count as
+  empty; ``remove_debris`` deletes them);
 * a folder whose config.json has another key holds a DIFFERENT experiment: refused;
 * a folder with the same key already holds this run: refused unless ``force`` (then rewritten)
   or ``resume`` (its finished trials, kept under ``trials/`` while a run is in progress, are
@@ -57,7 +58,7 @@ def check_run_folder(out: Path, key: str, force: bool, resume: bool = False,
     if out.exists() and not out.is_dir():
         raise OutputPathError(f"--out {out} is a file; give a folder")
     config_path = out / "config.json"
-    if out.is_dir() and any(out.iterdir()):
+    if out.is_dir() and any(not _is_debris(p) for p in out.iterdir()):
         if not config_path.is_file():
             raise RunFolderError(f"--out {out} is not empty and holds no run config.json; give a new or empty folder")
         try:
@@ -105,6 +106,21 @@ def _check_code(out: Path, old: dict[str, Any], any_code: bool) -> dict[str, Any
                 "--force to rerun")
         earlier.append(recorded.to_json_dict())
     return {EARLIER_CODE_FIELD: earlier} if earlier else {}
+
+
+def _is_debris(path: Path) -> bool:
+    """A temp file of an atomic write (``.NAME.*.tmp``) whose process died before the rename."""
+    return path.name.startswith(".") and path.name.endswith(".tmp") and path.is_file()
+
+
+def remove_debris(folder: Path) -> list[Path]:
+    """Delete the temp files that atomic writes of a killed run left in ``folder`` (the run
+    folder, or its trials); returns what was removed. Call it once the folder is ours
+    (``check_run_folder`` passed)."""
+    removed = [p for p in folder.iterdir() if _is_debris(p)] if folder.is_dir() else []
+    for path in removed:
+        path.unlink(missing_ok=True)
+    return removed
 
 
 def write_json(path: Path, payload: dict[str, Any]) -> None:

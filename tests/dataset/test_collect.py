@@ -236,3 +236,48 @@ def test_other_code_may_add_rows_only_with_resume_any_code(tmp_path: Path, scrip
     old = OTHER_CODE if code else {"package_version": manifest.package_version, "source_sha256": None}
     assert manifest.code == code_identity().to_json_dict() and manifest.resumed_from_code == (old,)
     assert collect(root, _config(2, one), progress=False).units_collected == 0  # now this code's
+
+
+# A collection of two chunks (one per background), for the driver-kill tests: one command line.
+TWO_CHUNKS = CollectConfig(foods=("banana",), backgrounds=("isolated", "wall"),
+                           attempts_per_action=1, seed=7)
+TWO_CHUNKS_ARGS = ["collect", "--foods", "banana", "--backgrounds", "isolated,wall",
+                   "--attempts-per-action", "1", "--seed", "7", "--no-progress", "--out"]
+
+
+@pytest.fixture(scope="module")
+def two_chunks_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("two_chunks") / "ds"
+    collect(root, TWO_CHUNKS, progress=False)
+    return root
+
+
+def _same_data_set(root: Path, reference: Path) -> None:
+    """Same files (no temp file, no orphan crops), manifest, rows (wall time aside) and crops."""
+    def files(r: Path) -> list[str]:
+        return sorted(str(p.relative_to(r)) for p in r.rglob("*") if p.is_file())
+
+    assert files(root) == files(reference)
+    assert (root / "manifest.json").read_text() == (reference / "manifest.json").read_text()
+    assert _table(root).equals(_table(reference))
+    got, want = AttemptDataset.open(root), AttemptDataset.open(reference)
+    assert not got.table["row_id"].duplicated().any()
+    for a, b in zip(got.crops(range(len(want))), want.crops(range(len(want)))):
+        assert np.array_equal(a, b)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("backend", [
+    pytest.param([], id="local"),
+    pytest.param(["--backend", "ray"], id="ray"),  # one CPU: the chunks run one after the other
+])
+def test_a_collection_whose_driver_is_killed_resumes_to_the_undisturbed_data_set(
+        tmp_path: Path, two_chunks_dir: Path, kill_when: Any, backend: list[str]) -> None:
+    from biteband_sim.cli import main
+
+    root = tmp_path / "ds"
+    kill_when([*TWO_CHUNKS_ARGS, str(root), *backend],
+              lambda: any((root / "table").glob("*.parquet")))
+    assert len(AttemptDataset.open(root)) == 6  # one chunk committed, the other lost
+    assert main([*TWO_CHUNKS_ARGS, str(root)]) == 0  # the same command resumes
+    _same_data_set(root, two_chunks_dir)

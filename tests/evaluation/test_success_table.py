@@ -103,7 +103,7 @@ def test_a_negative_seed_is_refused_in_one_line_before_any_attempt(capsys, monke
     def tripwire(*args, **kwargs):
         raise AssertionError("an attempt was run")
 
-    monkeypatch.setattr("biteband_sim.evaluation.success_table.map_trials", tripwire)
+    monkeypatch.setattr("biteband_sim.evaluation.success_table.map_resumable", tripwire)
     assert main([*command, "--trials", "1", "--seed", "-3"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["biteband: error: seed must be an integer >= 0, got -3"]
@@ -177,8 +177,13 @@ def test_a_table_whose_driver_is_killed_resumes_to_the_undisturbed_table(tmp_pat
               lambda: partial.is_file() and len(partial.read_text().splitlines()) >= 2)
     assert not out.exists()
     kept = len(partial.read_text().splitlines()) - 1
+    with open(partial, "a") as handle:
+        handle.write('{"trial": "apple:TA-0:isol')  # as if killed mid-line
+    for debris in (".table.json.x1.tmp", ".table.json.partial.jsonl.x2.tmp"):
+        (tmp_path / debris).write_text("{")  # as if killed mid-way through an atomic write
     assert main([*args, str(out), "--resume"]) == 0
     assert not partial.exists() and 1 <= kept < 4
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["table.json"]
     assert main([*args, str(tmp_path / "whole.json")]) == 0
     assert out.read_text() == (tmp_path / "whole.json").read_text()
 

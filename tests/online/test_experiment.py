@@ -204,3 +204,77 @@ def test_an_interrupted_run_resumes_from_its_finished_trials(run_a, tiny_checkpo
     again = run_experiment(_config(tiny_checkpoint, best_sets_file), out, workers=1,
                            progress=False, resume=True)
     assert again == json.loads((out / "summary.json").read_text())
+
+
+def _same_run_folder(out, reference):
+    """The same files (no trials/, no temp file), attempts (wall times aside), summary (timing
+    aside), config (the command line aside) and figures."""
+    def files(root):
+        return sorted(str(p.relative_to(root)) for p in root.rglob("*"))
+
+    def without(path, key):
+        return {k: v for k, v in json.loads(path.read_text()).items() if k != key}
+
+    def strip(rows):
+        return [{k: v for k, v in r.items() if k not in WALL_TIME_COLUMNS} for r in rows]
+
+    assert files(out) == files(reference)
+    assert strip(read_attempts(out / "attempts.parquet")) == \
+        strip(read_attempts(reference / "attempts.parquet"))
+    assert without(out / "summary.json", "timing") == without(reference / "summary.json", "timing")
+    assert without(out / "config.json", "command") == without(reference / "config.json", "command")
+    for png in out.glob("*.png"):
+        assert png.read_bytes() == (reference / png.name).read_bytes()
+
+
+def _kill_after_the_first_trial(kill_when, argv, out):
+    kill_when(argv, lambda: any((out / "trials").glob("*.pkl")))
+    assert len(list((out / "trials").glob("*.pkl"))) == 1
+    assert not (out / "attempts.parquet").exists() and not (out / "summary.json").exists()
+
+
+@pytest.mark.slow
+def test_an_experiment_1_whose_driver_is_killed_resumes_to_the_undisturbed_run_folder(
+        run_a, tiny_checkpoint, best_sets_file, tmp_path, kill_when, capsys):
+    out = tmp_path / "run"
+    argv = ["exp1", "--cycles", "1", "--learners", "greedy,linucb", "--seeds", "1",
+            "--checkpoint", str(tiny_checkpoint), "--best-sets", str(best_sets_file),
+            "--out", str(out), "--no-progress", "--json"]
+    _kill_after_the_first_trial(kill_when, argv, out)
+    for debris in (out / ".summary.json.x1.tmp", out / "trials" / ".linucb-seed000.pkl.x2.tmp"):
+        debris.write_text("{")  # as if killed mid-way through an atomic write: removed on resume
+    assert main([*argv, "--resume"]) == 0
+    assert json.loads(capsys.readouterr().out)["timing"]["resumed_trials"] == 1
+    _same_run_folder(out, run_a[0])
+
+
+@pytest.mark.slow
+def test_an_experiment_2_whose_driver_is_killed_resumes_to_the_undisturbed_run_folder(
+        tiny_checkpoint, best_sets_file, tmp_path, kill_when, capsys):
+    import numpy as np
+
+    from biteband_sim.bandit import LoggedDataset, save_dataset
+    from biteband_sim.online.defaults import PAPER_16
+
+    rng = np.random.default_rng(0)
+    n = 60
+    logged = tmp_path / "logged.npz"
+    save_dataset(LoggedDataset(features=rng.random((n, 8)), food=np.arange(n) % 16, food_names=PAPER_16,
+                               action=rng.integers(0, 6, n), loss=rng.integers(0, 2, n).astype(float),
+                               propensity=np.full(n, 1 / 6)), logged)
+    argv = ["exp2", "--food", "banana", "--blocks", "1,1,1", "--learners", "greedy,linucb",
+            "--seeds", "1", "--checkpoint", str(tiny_checkpoint), "--logged", str(logged),
+            "--best-sets", str(best_sets_file), "--no-progress", "--json", "--out"]
+    out = tmp_path / "run"
+    _kill_after_the_first_trial(kill_when, [*argv, str(out)], out)
+    assert main([*argv, str(out), "--resume"]) == 0
+    assert json.loads(capsys.readouterr().out)["timing"]["resumed_trials"] == 1
+    assert main([*argv, str(tmp_path / "whole")]) == 0
+    _same_run_folder(out, tmp_path / "whole")
+
+
+def test_exp2_blocks_take_three_counts(capsys):
+    assert main(["exp2", "--food", "banana", "--blocks", "20,5"]) == 2
+    assert "--blocks takes 3 integers >= 1 (e.g. 20,5,5), got '20,5'" in capsys.readouterr().err
+    assert main(["exp2", "--food", "kiwi", "--blocks", "1,1,1"]) == 2
+    assert "unknown Experiment 2 food 'kiwi'" in capsys.readouterr().err

@@ -119,3 +119,13 @@ def test_a_folder_without_a_valid_code_identity_predates_code_hashing(tmp_path, 
     assert len(str(info.value).splitlines()) == 1
     fields = check_run_folder(tmp_path / "run", "mine", force=False, resume=True, any_code=True)
     assert fields["resumed_from_code"] == [{"package_version": "0.0.9", "source_sha256": None}]
+
+
+def test_a_folder_holding_only_temp_files_of_a_killed_write_counts_as_empty(tmp_path):
+    from biteband_sim.online.run_folder import check_run_folder, remove_debris
+
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / ".config.json.x1.tmp").write_text("{")  # killed while claiming the folder
+    check_run_folder(out, "k" * 64, force=False)
+    assert remove_debris(out) == [out / ".config.json.x1.tmp"] and not any(out.iterdir())
