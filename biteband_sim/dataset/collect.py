@@ -23,11 +23,13 @@ from pathlib import Path
 from typing import Any
 
 from biteband_sim import __version__
+from biteband_sim.atomic import remove_temp_files
 from biteband_sim.bandit.errors import DatasetError
 from biteband_sim.code_version import PACKAGE_NAME, CodeIdentity, code_identity
 from biteband_sim.dataset.attempts import ChunkJob, ChunkSummary, commit_chunk, run_chunk
 from biteband_sim.dataset.layout import (CROPS_DIR, CROPS_SUFFIX, MANIFEST_FILE, MAX_UNITS,
-                                         TABLE_DIR, ChunkId, committed_chunks, table_path)
+                                         TABLE_DIR, ChunkId, committed_chunks, manifest_path,
+                                         table_path)
 from biteband_sim.dataset.manifest import Manifest, read_manifest, write_manifest
 from biteband_sim.dataset.names import BACKGROUNDS, N_ACTIONS
 from biteband_sim.dataset.units import CHUNK_UNITS, plan_chunks
@@ -134,7 +136,8 @@ def check_output_dir(root: Path, manifest: Manifest) -> bool:
 
     Raises:
         OutputPathError: ``root`` is a file, or its parent folder does not exist.
-        DatasetError: ``root`` holds a different data set, or files that are not a data set.
+        DatasetError: ``root`` holds a different data set, or files that are not a data set
+            (a lock file and temp files of a collection killed before its manifest do not count).
     """
     if root.exists() and not root.is_dir():
         raise OutputPathError(f"--out {root} is a file; give a data set directory")
@@ -144,12 +147,18 @@ def check_output_dir(root: Path, manifest: Manifest) -> bool:
             raise OutputPathError(f"--out {root}: folder {parent} does not exist")
         return False
     if not (root / MANIFEST_FILE).exists():
-        if any(root.iterdir()):
+        if any(not _is_debris(p) for p in root.iterdir()):
             raise DatasetError(f"--out {root} is a non-empty directory without {MANIFEST_FILE}; "
                                "give a new or empty directory, or an existing data set")
         return False
     read_manifest(root).check_same_collection(manifest, root)
     return True
+
+
+def _is_debris(path: Path) -> bool:
+    """What a collection killed before its manifest was written leaves: its lock file, the
+    temp file of the manifest's atomic write."""
+    return path.name == LOCK_FILE or (path.name.startswith(".") and path.name.endswith(".tmp"))
 
 
 def check_code(root: Path, any_code: bool) -> Manifest | None:
@@ -196,7 +205,7 @@ def _exclusive(root: Path) -> Iterator[None]:
 def remove_debris(root: Path) -> list[Path]:
     """Delete what an interrupted collection can leave: crops without their Parquet (a crash
     between the two writes) and temp files of atomic writes. Returns what was removed."""
-    removed = []
+    removed = remove_temp_files(manifest_path(root))
     crops = root / CROPS_DIR
     for folder in (root / TABLE_DIR, crops):
         if not folder.is_dir():

@@ -281,3 +281,13 @@ def test_a_collection_whose_driver_is_killed_resumes_to_the_undisturbed_data_set
     assert len(AttemptDataset.open(root)) == 6  # one chunk committed, the other lost
     assert main([*TWO_CHUNKS_ARGS, str(root)]) == 0  # the same command resumes
     _same_data_set(root, two_chunks_dir)
+
+
+def test_a_collection_killed_before_its_manifest_was_written_starts_afresh(
+        tmp_path: Path, scripted: list) -> None:
+    root = tmp_path / "ds"
+    root.mkdir()
+    for debris in (".collect.lock", ".manifest.json.ab12.tmp"):  # the lock, a torn manifest
+        (root / debris).write_text("{")
+    assert collect(root, _config(1, ("apple",)), progress=False).units_collected == 12
+    assert not list(root.glob("*.tmp")) and not list(root.glob(".*.tmp"))
