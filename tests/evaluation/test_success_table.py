@@ -103,9 +103,141 @@ def test_a_negative_seed_is_refused_in_one_line_before_any_attempt(capsys, monke
     def tripwire(*args, **kwargs):
         raise AssertionError("an attempt was run")
 
-    monkeypatch.setattr("biteband_sim.evaluation.success_table.map_trials", tripwire)
+    monkeypatch.setattr("biteband_sim.evaluation.success_table.map_resumable", tripwire)
     assert main([*command, "--trials", "1", "--seed", "-3"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["biteband: error: seed must be an integer >= 0, got -3"]
     with pytest.raises(ConfigError, match="integer >= 0"):
         TableConfig(foods=("apple",), seed=-1)
+
+
+def _scripted(spec):
+    """A stand-in for one physical trial: the outcome from the trial's seed, no physics."""
+    from biteband_sim.primitives.types import Outcome
+
+    return (Outcome.SUCCESS if spec.seed % 3 else Outcome.FAILURE), f"scripted:{spec.seed % 7}"
+
+
+def test_an_interrupted_table_resumes_from_its_partial_results(tmp_path, monkeypatch, capsys):
+    import biteband_sim.evaluation.success_table as success_table
+
+    out = tmp_path / "table.json"
+    args = ["success-table", "--foods", "apple,kiwi", "--actions", "VS-0,TA-90", "--trials", "3",
+            "--json", "--no-progress"]
+    monkeypatch.setattr(success_table, "_outcome_and_reason", _scripted)
+    assert main([*args, "--out", str(tmp_path / "whole.json")]) == 0
+    ran = []
+
+    def dies_after_five(spec):
+        if len(ran) == 5:
+            raise KeyboardInterrupt
+        ran.append(spec)
+        return _scripted(spec)
+
+    monkeypatch.setattr(success_table, "_outcome_and_reason", dies_after_five)
+    with pytest.raises(KeyboardInterrupt):
+        main([*args, "--out", str(out)])
+    partial = tmp_path / "table.json.partial.jsonl"
+    assert len(partial.read_text().splitlines()) == 1 + 5 and not out.exists()
+    assert main([*args, "--out", str(out)]) == 2  # neither --resume nor --force
+    assert "--resume to finish it or --force" in capsys.readouterr().err
+    monkeypatch.setattr(success_table, "_outcome_and_reason",
+                        lambda spec: ran.append(spec) or _scripted(spec))
+    assert main([*args, "--out", str(out), "--resume"]) == 0
+    assert len(ran) == 5 + 7 and not partial.exists()  # only the 7 missing trials ran
+    assert out.read_text() == (tmp_path / "whole.json").read_text()
+
+
+def test_resume_needs_out_and_a_partial_file_of_the_same_table(tmp_path, monkeypatch, capsys):
+    import biteband_sim.evaluation.success_table as success_table
+
+    monkeypatch.setattr(success_table, "_outcome_and_reason", _scripted)
+    assert main(["success-table", "--foods", "apple", "--resume"]) == 2
+    assert "--resume needs --out" in capsys.readouterr().err
+    out = str(tmp_path / "t.json")
+    from biteband_sim.evaluation.partial_results import PartialResults
+
+    PartialResults(tmp_path / "t.json", "success-table", {"other": 1}).open(False, False)
+    assert main(["success-table", "--foods", "apple", "--out", out, "--resume"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "different success-table run" in err[0] and "--force" in err[0]
+    assert main(["success-table", "--foods", "apple", "--trials", "1", "--out", out,
+                 "--force", "--no-progress"]) == 0
+    assert not (tmp_path / "t.json.partial.jsonl").exists()
+
+
+@pytest.mark.slow
+def test_a_table_whose_driver_is_killed_resumes_to_the_undisturbed_table(tmp_path, kill_when,
+                                                                         capsys):
+    out = tmp_path / "table.json"
+    partial = tmp_path / "table.json.partial.jsonl"
+    args = ["success-table", "--foods", "apple", "--actions", "VS-0,TA-0", "--trials", "2",
+            "--seed", "3", "--json", "--no-progress", "--out"]
+    kill_when([*args, str(out)],
+              lambda: partial.is_file() and len(partial.read_text().splitlines()) >= 2)
+    assert not out.exists()
+    kept = len(partial.read_text().splitlines()) - 1
+    with open(partial, "a") as handle:
+        handle.write('{"trial": "apple:TA-0:isol')  # as if killed mid-line
+    for debris in (".table.json.x1.tmp", ".table.json.partial.jsonl.x2.tmp"):
+        (tmp_path / debris).write_text("{")  # as if killed mid-way through an atomic write
+    assert main([*args, str(out), "--resume"]) == 0
+    assert not partial.exists() and 1 <= kept < 4
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["table.json"]
+    assert main([*args, str(tmp_path / "whole.json")]) == 0
+    assert out.read_text() == (tmp_path / "whole.json").read_text()
+
+
+def _descends_from_this_process(pid: int) -> bool:
+    import os
+
+    while pid > 1:
+        try:
+            with open(f"/proc/{pid}/stat") as handle:
+                pid = int(handle.read().rsplit(")", 1)[1].split()[1])  # the parent's pid
+        except (OSError, IndexError, ValueError):
+            return False
+        if pid == os.getpid():
+            return True
+    return False
+
+
+def _kill_a_busy_ray_worker(killed: list[int], stop) -> None:  # type: ignore[no-untyped-def]
+    """SIGKILL the first worker of this test's Ray instance seen running a task (its title
+    ``ray::_apply``); never another user's processes."""
+    import os
+    import signal
+    from pathlib import Path
+
+    while not stop.is_set() and not killed:
+        for proc in Path("/proc").glob("[0-9]*"):
+            try:
+                busy = (proc / "cmdline").read_bytes().startswith(b"ray::_apply")
+            except OSError:
+                continue
+            if busy and _descends_from_this_process(int(proc.name)):
+                os.kill(int(proc.name), signal.SIGKILL)
+                killed.append(int(proc.name))
+                return
+        stop.wait(0.05)
+
+
+@pytest.mark.slow
+def test_a_table_on_ray_whose_worker_is_killed_mid_run_is_the_undisturbed_table():
+    import threading
+
+    from biteband_sim.worker_pool import Backend
+
+    cfg = TableConfig(foods=("apple",), actions=("VS-90", "TA-0"), trials=1, seed=4, workers=2)
+    killed: list[int] = []
+    stop = threading.Event()
+    killer = threading.Thread(target=_kill_a_busy_ray_worker, args=(killed, stop))
+    killer.start()
+    try:
+        on_ray = run_success_table(cfg, progress=False, backend=Backend("ray")).to_json_dict()
+    finally:
+        stop.set()
+        killer.join()
+    assert killed, "no Ray worker was seen running a trial"
+    local = run_success_table(cfg, progress=False).to_json_dict()
+    assert json.dumps(on_ray, sort_keys=True) == json.dumps(local, sort_keys=True)
