@@ -4,8 +4,10 @@ Runs one success-table slice (``--attempts`` attempts, default 216: 18 foods x 6
 2 trials; seed ``--seed``) with ``--workers`` processes on each backend, in alternating rounds,
 and prints
 attempts per second for each, the ratio, and whether the two gave the same table. Ray's time
-includes starting and stopping its local instance, as a user's run does. Goal (issue 29): Ray's
-overhead on one machine at most 10 %.
+includes starting and stopping its local instance, as a user's run does; a third run on a Ray
+instance started (and its workers warmed) beforehand, as on a cluster, and a separate timing of
+that start and stop, split Ray's overhead into what it costs once and what it costs per task.
+Goal (issue 29): Ray's overhead on one machine at most 10 %.
 
 Usage:  MUJOCO_GL=egl python experiments/bench_backends.py [--attempts 216] [--workers 2]
             [--rounds 1] [--seed 0] [--out runs/bench_backends]
@@ -63,23 +65,59 @@ def _timed(config: TableConfig, backend: Backend) -> tuple[float, dict[str, obje
     return time.perf_counter() - t0, table
 
 
+def _timed_on_running_ray(config: TableConfig) -> tuple[float, dict[str, object]]:
+    """The run on a Ray instance started before it (as on a cluster): its start-up and its
+    workers' start excluded, so what is left is Ray's cost per task."""
+    import ray
+
+    ray.init(num_cpus=config.workers, include_dashboard=False, log_to_driver=False)
+    try:
+        # Start the workers and import the simulator in them, untimed (a cluster's warm pool).
+        warm = ray.remote(_warm_worker)
+        ray.get([warm.remote() for _ in range(config.workers)])
+        return _timed(config, Backend("ray"))
+    finally:
+        ray.shutdown()
+
+
+def _warm_worker() -> None:
+    import biteband_sim.evaluation.trials  # noqa: F401  (the modules a trial needs)
+
+
+def _ray_start_stop_s(workers: int) -> float:
+    """Wall time of what a run on a local Ray instance pays once: starting the instance and
+    its workers (a no-op task on each) and stopping it."""
+    import ray
+
+    t0 = time.perf_counter()
+    ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+    ray.get([ray.remote(_warm_worker).remote() for _ in range(workers)])
+    ray.shutdown()
+    return time.perf_counter() - t0
+
+
 def run(config: BackendBenchConfig) -> dict[str, object]:
     table = config.table()
-    backends = {"local": Backend("local"), "ray": Backend("ray")}
-    wall: dict[str, list[float]] = {name: [] for name in backends}
+    runs = {"local": lambda: _timed(table, Backend("local")),
+            "ray": lambda: _timed(table, Backend("ray")),
+            "ray_running": lambda: _timed_on_running_ray(table)}
+    wall: dict[str, list[float]] = {name: [] for name in runs}
     tables: dict[str, dict[str, object]] = {}
     for r in range(config.rounds):
-        order = list(backends) if r % 2 == 0 else list(reversed(backends))
+        order = list(runs) if r % 2 == 0 else list(reversed(runs))
         for name in order:
-            seconds, tables[name] = _timed(table, backends[name])
+            seconds, tables[name] = runs[name]()
             wall[name].append(seconds)
     rate = {name: config.attempts * len(w) / sum(w) for name, w in wall.items()}
     overhead = rate["local"] / rate["ray"] - 1.0
     return {"config": asdict(config), "foods": list(table.foods), "trials": table.trials,
             "wall_s": wall, "attempts_per_s": rate, "ray_overhead": overhead,
+            "ray_overhead_on_a_running_instance": rate["local"] / rate["ray_running"] - 1.0,
+            "ray_start_stop_s": _ray_start_stop_s(config.workers),
             "goal_ray_overhead": GOAL_RAY_OVERHEAD, "meets_goal": overhead <= GOAL_RAY_OVERHEAD,
-            "same_table": json.dumps(tables["local"], sort_keys=True)
-            == json.dumps(tables["ray"], sort_keys=True)}
+            "same_table": all(json.dumps(t, sort_keys=True)
+                              == json.dumps(tables["local"], sort_keys=True)
+                              for t in tables.values())}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -102,6 +140,10 @@ def main(argv: list[str] | None = None) -> int:
           f"local {r['local']:.2f} attempts/s, ray {r['ray']:.2f} attempts/s; "
           f"Ray's overhead {100 * result['ray_overhead']:+.1f} % (goal <= "
           f"{100 * GOAL_RAY_OVERHEAD:.0f} %); same table: {result['same_table']}")
+    print(f"on a Ray instance already running (workers warm): "
+          f"{r['ray_running']:.2f} attempts/s, overhead "
+          f"{100 * result['ray_overhead_on_a_running_instance']:+.1f} %; starting and stopping "
+          f"a local instance with its workers: {result['ray_start_stop_s']:.1f} s")
     write_text_atomic(args.out / "bench_backends.json", json.dumps(result, indent=1) + "\n")
     return 0
 
