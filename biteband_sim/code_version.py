@@ -7,8 +7,9 @@ The source hash is the sha256 over every file of the installed ``biteband_sim`` 
 its ``.py`` modules and the data files it ships (calibration tables, the best-set table, ...),
 in sorted order of their paths relative to the package, each entry being the path, a NUL and
 the sha256 of the file's bytes. Left out: ``__pycache__`` folders (bytecode, numba caches),
-``.pyc`` / ``.pyo`` files and hidden files (names starting with ``.``, e.g. the temp files of an
-atomic write). The hash does not depend on where the package lives, on file times or on the
+``.pyc`` / ``.pyo`` files, compiled libraries (``.so``: the hot loop, built from the C sources
+in ``physics/csrc``, which count) and hidden files (names starting with ``.``, e.g. the temp
+files of an atomic write). The hash does not depend on where the package lives, on file times or on the
 file system's listing order, so the same source tree gives the same hash on any machine. Any
 edit of any module (or of a shipped data file) changes it, comments included.
 
@@ -30,7 +31,8 @@ from biteband_sim import __version__
 PACKAGE_NAME = "biteband-sim"
 PACKAGE_ROOT = Path(__file__).resolve().parent
 _SKIPPED_DIRS = frozenset({"__pycache__"})
-_SKIPPED_SUFFIXES = frozenset({".pyc", ".pyo"})
+# Compiled files: the hot loop's library is built from ``physics/csrc``, whose sources count.
+_SKIPPED_SUFFIXES = frozenset({".pyc", ".pyo", ".so", ".pyd", ".dylib"})
 # The static scene's MJCF: inside the package in a wheel (``biteband_sim/assets``, covered by the
 # package walk), beside it in a checkout or an editable install (the repository's ``assets/``),
 # hashed under the same relative name and with the same file patterns that setup.py ships.

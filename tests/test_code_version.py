@@ -74,3 +74,12 @@ def test_the_scene_assets_beside_a_checkout_count_as_source_under_their_wheel_na
     shutil.copytree(root, wheel)
     shutil.copytree(tmp_path / "assets", wheel / "assets")
     assert checkout_asset_files(wheel) == {} and source_sha256(wheel) == (checkout, 5)
+
+
+def test_a_compiled_library_is_not_source(tmp_path):
+    from biteband_sim.code_version import source_files
+
+    (tmp_path / "module.py").write_text("x = 1\n")
+    (tmp_path / "kernel.c").write_text("int x;\n")
+    (tmp_path / "_kernel.cpython-311-x86_64-linux-gnu.so").write_bytes(b"\x7fELF")
+    assert [p.name for p in source_files(tmp_path)] == ["kernel.c", "module.py"]
