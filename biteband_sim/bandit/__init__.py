@@ -32,7 +32,7 @@ from biteband_sim.bandit.policy import REGISTRY, Policy
 from biteband_sim.bandit.ridge import IncrementalRidge
 from biteband_sim.bandit.run import RunResult, run_policy
 from biteband_sim.bandit.squarecb import SquareCB, SquareCBConfig
-from biteband_sim.bandit.stats import mean_ci95
+from biteband_sim.stats import mean_ci95
 from biteband_sim.bandit.synthetic import SyntheticConfig, SyntheticLog, make_synthetic_log
 from biteband_sim.bandit.uniform import UniformRandom
 from biteband_sim.bandit.warm_start import warm_start

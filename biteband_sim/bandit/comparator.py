@@ -17,7 +17,7 @@ from biteband_sim._lazy import lazy_import
 scipy_linalg = lazy_import("scipy.linalg")
 
 from biteband_sim.bandit._validate import require_real
-from biteband_sim.bandit.stats import normal_ci95
+from biteband_sim.stats import normal_ci95
 
 
 @dataclass(frozen=True, eq=False)

@@ -35,7 +35,7 @@ from biteband_sim.bandit.linucb import LinUCB, LinUCBConfig
 from biteband_sim.bandit.logged_bites import LoggedDataset
 from biteband_sim.bandit.policy import Policy
 from biteband_sim.bandit.run import run_policy
-from biteband_sim.bandit.stats import mean_ci95
+from biteband_sim.stats import mean_ci95
 from biteband_sim.bandit.warm_start import warm_start
 from biteband_sim.errors import ConfigError, InvalidChoice
 from biteband_sim.worker_pool import LOCAL, Backend, map_trials

@@ -8,8 +8,9 @@ Modules, one concept each: ``defaults`` (every default: checkpoints, data, PAPER
 hyper-parameters), ``seeding`` (the SeedSequence tree), ``learners`` (the six policies by
 name), ``schedule``, ``worlds`` (one persistent Simulator per food), ``loop`` (Algorithm 1),
 ``trial`` (one learner x seed as a pure job), ``pretrain`` (Experiment 2's DR warm start),
-``best_sets`` and ``convergence`` (the Fig. 6 metrics), ``stats`` (bootstrap, tests),
-``summary``, ``table`` (attempts.parquet), ``run_folder``, ``figures``, ``recording``,
+``best_sets`` and ``convergence`` (the Fig. 6 metrics), ``summary`` (its intervals and
+paired tests come from ``biteband_sim.stats``), ``table`` (attempts.parquet), ``run_folder``,
+``figures``, ``recording``,
 ``experiment`` (end to end), ``cli``. See ``docs/experiments.md``. Names resolve lazily so the
 CLI parser does not import MuJoCo or torch.
 """

@@ -13,6 +13,14 @@ def _ci(x: dict[str, Any] | None, digits: int = 1) -> str:
     return f"{x['mean']:.{digits}f} [{x['ci_low']:.{digits}f}, {x['ci_high']:.{digits}f}]"
 
 
+def _percent(x: dict[str, Any]) -> dict[str, Any]:
+    return {k: 100 * x[k] for k in ("mean", "ci_low", "ci_high")}
+
+
+def _p(p: float | None) -> str:
+    return "n/a" if p is None else f"{p:.3g}"
+
+
 def format_summary(summary: dict[str, Any]) -> str:
     """Per learner: cumulative loss with its 95 % CI; per food: convergence attempt and the
     failures before it (Experiment 1) or per block: loss and best-set fraction (Experiment 2)."""
@@ -32,16 +40,20 @@ def format_summary(summary: dict[str, Any]) -> str:
                 c = e["convergence"][food]
                 lines.append(f"      {food:8s} converged after attempt {_ci(c['attempt'])}, failures "
                              f"before {_ci(c['failures_before'])}, converged in "
-                             f"{c['converged_fraction'] * 100:.0f}% of trials")
+                             f"{_ci(_percent(c['converged_fraction_ci']), 0)}% of trials")
         else:
             for b in e["blocks"]:
                 lines.append(f"      {b['food']:8s} x{b['attempts']:<3d} loss {_ci(b['loss'])}, in best set "
                              f"{_ci(b['in_best_set_fraction'], 2)}")
     lines.append("best sets: " + "; ".join(f"{f}: {', '.join(s)}" for f, s in summary["best_sets"].items()))
-    for t in summary["tests"]:
-        mw = "n/a" if t["mann_whitney_p"] is None else f"{t['mann_whitney_p']:.3g}"
-        lines.append(f"  {t['a']} vs {t['b']}: mean diff {t['mean_difference']:+.2f}, permutation p "
-                     f"{t['permutation_p']:.3g}, Mann-Whitney p {mw}")
+    if summary.get("paired_tests"):
+        lines.append("paired over seeds (p raw / Holm-adjusted across the pairs; permutation "
+                     "test primary):")
+    for t in summary.get("paired_tests", []):
+        lines.append(f"  {t['a']} vs {t['b']} ({t['n_pairs']} seeds): mean diff "
+                     f"{t['mean_difference']:+.2f}, permutation p {_p(t['permutation_p'])} / "
+                     f"{_p(t['permutation_p_holm'])}, Wilcoxon p {_p(t['wilcoxon_p'])} / "
+                     f"{_p(t['wilcoxon_p_holm'])}")
     for c in summary["paper_claims"]:
         lines.append(f"  claim: {c['claim']}: {'holds' if c['holds'] else 'does not hold'}")
     return "\n".join(lines)

@@ -2,6 +2,9 @@
 
 Everything is computed from the attempts table (counted attempts only), the configuration and
 the best-set table; the bootstrap and permutation generators flow from the experiment seed.
+Every learner runs on the same seeds (the same worlds), so learners are compared seed by seed
+(``paired_tests``: paired permutation test, primary, and Wilcoxon signed-rank, each with Holm's
+correction across every pair of the run; ``biteband_sim.stats``).
 """
 
 from __future__ import annotations
@@ -18,12 +21,16 @@ from biteband_sim.online.best_sets import DEFINITION, BestSetTable
 from biteband_sim.online.config import ExperimentConfig
 from biteband_sim.online.convergence import CONVERGENCE_DEFINITION, convergence
 from biteband_sim.online.seeding import stats_generator
-from biteband_sim.online.stats import bootstrap_mean_ci, compare
+from biteband_sim.stats import PRIMARY_TEST, bootstrap_mean_ci, paired_compare, with_holm
 
 # Paper claims checked (Gordon et al. 2020, Sec. V).
 EXP1_LOSS_RANGE = (10.0, 15.0)  # "All algorithms suffered a cumulative loss between 10 and 15"
 EXP1_FAILURES = 10.0  # "converged to the best strategy set within ~10 failures per new food item"
-SIGNIFICANCE = 0.05
+# "Converges" is read over seeds: at least this share of the seeds converge (the paper reports
+# no per-seed rule; requiring every seed would get stricter the more seeds are run).
+CONVERGED_SEEDS_GOAL = 0.9
+SIGNIFICANCE = 0.05  # on the Holm-adjusted p-value of the primary test
+HOLM_FAMILY = "every pair of learners in the run"
 # The seen food "survives" when at least 4 of its 5 block attempts pick its best set on average.
 SURVIVAL_FRACTION = 0.8
 EXP2_PAIRS = (("linucb", "greedy"), ("linucb", "epsilon_greedy"), ("epsilon_greedy", "greedy"))
@@ -87,16 +94,10 @@ def summarize(config: ExperimentConfig, rows: list[dict[str, Any]], best: BestSe
     """The summary document (see the module docstring)."""
     trials = trials_of(rows)
     per_learner: dict[str, Any] = {}
-    finals: dict[str, np.ndarray] = {}
+    finals: dict[str, dict[int, float]] = {}
     for li, learner in enumerate(config.learners):
         per_learner[learner], finals[learner] = _learner_entry(config, rows, trials, li, best)
-
-    tests = []
-    rng_t = stats_generator(config.seed, 1)
-    for a, b in itertools.combinations(config.learners, 2):
-        if finals[a].size and finals[b].size:
-            tests.append(compare(a, finals[a], b, finals[b], rng_t,
-                                 defaults.PERMUTATION_RESAMPLES).to_dict())
+    tests = paired_tests(config, finals)
     summary: dict[str, Any] = {
         "experiment": config.experiment,
         "food": config.food,
@@ -106,7 +107,12 @@ def summarize(config: ExperimentConfig, rows: list[dict[str, Any]], best: BestSe
         "best_set_table": {"path": best.path, "sha256": best.sha256},
         "counted_attempts_per_trial": len(config.schedule),
         "learners": per_learner,
-        "tests": tests,
+        "statistics": {"paired_over": "seed index (every learner runs the same worlds)",
+                       "primary_test": PRIMARY_TEST,
+                       "secondary_test": "Wilcoxon signed-rank (two-sided, zero differences dropped)",
+                       "multiple_comparisons": f"Holm, across {HOLM_FAMILY}",
+                       "significance": SIGNIFICANCE, "converged_seeds_goal": CONVERGED_SEEDS_GOAL},
+        "paired_tests": tests,
         "incomplete_trials": [t for t in trial_info if not t["completed"]],
         "paper_claims": _claims(config, per_learner, tests),
     }
@@ -117,11 +123,22 @@ def summarize(config: ExperimentConfig, rows: list[dict[str, Any]], best: BestSe
     return summary
 
 
+def paired_tests(config: ExperimentConfig, finals: dict[str, dict[int, float]]) -> list[dict[str, Any]]:
+    """Paired tests of the final cumulative losses (seed index -> loss of the completed trials)
+    of every pair of learners, Holm-adjusted across the pairs; their generator flows from the
+    experiment seed."""
+    rng = stats_generator(config.seed, 1)
+    tests = [paired_compare(a, finals[a], b, finals[b], rng, defaults.PERMUTATION_RESAMPLES)
+             for a, b in itertools.combinations(config.learners, 2)]
+    return [t.to_dict() for t in with_holm([t for t in tests if t is not None])]
+
+
 def _learner_entry(config: ExperimentConfig, rows: list[dict[str, Any]],
                    trials: dict[tuple[str, int], list[dict[str, Any]]], li: int,
-                   best: BestSetTable) -> tuple[dict[str, Any], np.ndarray]:
+                   best: BestSetTable) -> tuple[dict[str, Any], dict[int, float]]:
     """The summary of learner ``config.learners[li]`` and its final cumulative losses of the
-    completed trials; its bootstrap generator flows from the experiment seed and ``li``."""
+    completed trials by seed index; its bootstrap generator flows from the experiment seed
+    and ``li``."""
     learner = config.learners[li]
     rng = stats_generator(config.seed, 10 + li)
     curves = loss_curves(config, rows, learner)
@@ -144,7 +161,7 @@ def _learner_entry(config: ExperimentConfig, rows: list[dict[str, Any]],
                                       "counted_step_per_seed": [int(v) for v in overall]}
     if config.experiment == "exp2":
         entry["blocks"] = _blocks(config, trials, learner, best, rng)
-    return entry, final
+    return entry, {int(s): float(curves[s, -1]) for s in np.flatnonzero(complete)}
 
 
 def _food_convergence(config: ExperimentConfig, trials: dict[tuple[str, int], list[dict[str, Any]]],
@@ -160,9 +177,12 @@ def _food_convergence(config: ExperimentConfig, trials: dict[tuple[str, int], li
         per_seed.append(c)
     att = np.array([c.attempt for c in per_seed], float)
     fails = np.array([c.failures_before for c in per_seed], float)
+    converged = np.array([c.converged for c in per_seed], float)
     return {
         "attempt": _ci(att, rng), "failures_before": _ci(fails, rng),
-        "converged_fraction": float(np.mean([c.converged for c in per_seed])),
+        "converged_fraction": float(np.mean(converged)),
+        "converged_fraction_ci": _ci(converged, rng),  # bootstrap over seeds
+        "converged_per_seed": [bool(c.converged) for c in per_seed],
         "counted_step_per_seed": [c.counted_step for c in per_seed],
         "attempt_per_seed": [c.attempt for c in per_seed],
         "failures_before_per_seed": [c.failures_before for c in per_seed],
@@ -196,29 +216,10 @@ def _test(tests: list[dict[str, Any]], a: str, b: str) -> dict[str, Any] | None:
 
 
 def _claims(config: ExperimentConfig, per: dict[str, Any], tests: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    claims = []
     paper3 = [x for x in ("greedy", "epsilon_greedy", "linucb") if x in per]
     if config.experiment == "exp1":
-        lo, hi = EXP1_LOSS_RANGE
-        for x in paper3:
-            cl = per[x]["cumulative_loss"]
-            claims.append({"claim": f"{x}: cumulative loss over {len(config.schedule)} attempts between {lo:g} and {hi:g}",
-                           "value": cl, "holds": None if cl is None else bool(lo <= cl["mean"] <= hi)})
-        for x in paper3:
-            for food, c in per[x]["convergence"].items():
-                m = c["failures_before"]["mean"]
-                claims.append({"claim": f"{x} converges on {food} within ~{EXP1_FAILURES:g} failures",
-                               "value": c["failures_before"], "converged_fraction": c["converged_fraction"],
-                               "holds": bool(m <= EXP1_FAILURES and c["converged_fraction"] == 1.0)})
-        return claims
-    for a, b in EXP2_PAIRS:
-        t = _test(tests, a, b)
-        if t is None:
-            continue
-        diff = t["mean_a"] - t["mean_b"] if t["a"] == a else t["mean_b"] - t["mean_a"]
-        claims.append({"claim": f"{a} has a lower cumulative loss than {b}", "mean_difference": diff,
-                       "permutation_p": t["permutation_p"], "mann_whitney_p": t["mann_whitney_p"],
-                       "holds": bool(diff < 0 and t["permutation_p"] < SIGNIFICANCE)})
+        return _exp1_claims(config, per, paper3)
+    claims = [c for a, b in EXP2_PAIRS if (c := _pair_claim(tests, a, b)) is not None]
     seen_block = config.blocks[1] if len(config.blocks) > 1 else None
     if seen_block is not None:
         for x in paper3:
@@ -227,3 +228,39 @@ def _claims(config: ExperimentConfig, per: dict[str, Any], tests: list[dict[str,
                            "value": frac,
                            "holds": None if frac is None else bool(frac["mean"] >= SURVIVAL_FRACTION)})
     return claims
+
+
+def _exp1_claims(config: ExperimentConfig, per: dict[str, Any], paper3: list[str]) -> list[dict[str, Any]]:
+    """The cumulative-loss range and, per food, convergence: mean failures before it within
+    ~10 and at least ``CONVERGED_SEEDS_GOAL`` of the seeds converged."""
+    claims = []
+    lo, hi = EXP1_LOSS_RANGE
+    for x in paper3:
+        cl = per[x]["cumulative_loss"]
+        claims.append({"claim": f"{x}: cumulative loss over {len(config.schedule)} attempts between {lo:g} and {hi:g}",
+                       "value": cl, "holds": None if cl is None else bool(lo <= cl["mean"] <= hi)})
+    for x in paper3:
+        for food, c in per[x]["convergence"].items():
+            m = c["failures_before"]["mean"]
+            claims.append({"claim": f"{x} converges on {food} within ~{EXP1_FAILURES:g} failures "
+                                    f"in >= {CONVERGED_SEEDS_GOAL:.0%} of seeds",
+                           "value": c["failures_before"], "converged_fraction": c["converged_fraction"],
+                           "converged_fraction_ci": c["converged_fraction_ci"],
+                           "holds": bool(m <= EXP1_FAILURES
+                                         and c["converged_fraction"] >= CONVERGED_SEEDS_GOAL)})
+    return claims
+
+
+def _pair_claim(tests: list[dict[str, Any]], a: str, b: str) -> dict[str, Any] | None:
+    """"``a`` has a lower cumulative loss than ``b``": the mean paired difference is negative
+    and the primary test's Holm-adjusted p-value is below ``SIGNIFICANCE``."""
+    t = _test(tests, a, b)
+    if t is None:
+        return None
+    flip = t["a"] != a
+    diff = -t["mean_difference"] if flip else t["mean_difference"]
+    return {"claim": f"{a} has a lower cumulative loss than {b}", "mean_difference": diff,
+            "n_pairs": t["n_pairs"], "permutation_p": t["permutation_p"],
+            "permutation_p_holm": t["permutation_p_holm"], "wilcoxon_p": t["wilcoxon_p"],
+            "wilcoxon_p_holm": t["wilcoxon_p_holm"],
+            "holds": bool(diff < 0 and t["permutation_p_holm"] < SIGNIFICANCE)}

@@ -44,3 +44,48 @@ def test_summary_of_a_hand_made_log(best_sets_file):
     claims = [c for c in s["paper_claims"] if "converges on grape" in c["claim"]]
     assert claims and claims[0]["holds"] is False
     assert "greedy" in format_summary(s)
+
+
+def test_convergence_reports_the_share_of_seeds_with_its_bootstrap_interval(best_sets_file):
+    cfg = exp1_config(cycles=2, learners=("greedy",), seeds=2, best_sets=str(best_sets_file))
+    s = summarize(cfg, _rows(), load_best_sets(best_sets_file), [])
+    grape = s["learners"]["greedy"]["convergence"]["grape"]
+    assert grape["converged_per_seed"] == [True, False]
+    ci = grape["converged_fraction_ci"]
+    assert ci["mean"] == 0.5 and 0.0 <= ci["ci_low"] <= 0.5 <= ci["ci_high"] <= 1.0 and ci["n"] == 2
+    claim = next(c for c in s["paper_claims"] if "converges on grape" in c["claim"])
+    assert "in >= 90% of seeds" in claim["claim"] and claim["converged_fraction_ci"] == ci
+
+
+def _per_food(failures: float, fraction: float) -> dict:
+    ci = {"mean": fraction, "ci_low": fraction, "ci_high": fraction, "n": 30}
+    return {"failures_before": {"mean": failures, "ci_low": 0.0, "ci_high": 1.0, "n": 30},
+            "converged_fraction": fraction, "converged_fraction_ci": ci}
+
+
+@pytest.mark.parametrize("fraction, holds", [(27 / 30, True), (26 / 30, False), (1.0, True)])
+def test_a_food_counts_as_converged_when_90_percent_of_seeds_converge(best_sets_file, fraction, holds):
+    from biteband_sim.online.summary import _claims
+
+    cfg = exp1_config(cycles=2, learners=("greedy",), seeds=30, best_sets=str(best_sets_file))
+    per = {"greedy": {"cumulative_loss": None, "convergence": {"banana": _per_food(4.0, fraction)}}}
+    claim = next(c for c in _claims(cfg, per, []) if "converges" in c["claim"])
+    assert claim["holds"] is holds
+
+
+def test_learners_are_compared_seed_by_seed_with_holm_adjusted_p_values(best_sets_file):
+    rows = _rows()
+    # uniform: the same choices as greedy, one more failure on every seed
+    worse = [{**r, "learner": "uniform"} for r in rows]
+    for seed in (0, 1):
+        first_success = next(r for r in worse if r["seed"] == seed and r["loss"] == 0.0)
+        first_success["loss"] = 1.0
+    cfg = exp1_config(cycles=2, learners=("greedy", "uniform"), seeds=2, best_sets=str(best_sets_file))
+    s = summarize(cfg, rows + worse, load_best_sets(best_sets_file), [])
+    (t,) = s["paired_tests"]
+    assert (t["a"], t["b"], t["seeds"], t["n_pairs"]) == ("greedy", "uniform", [0, 1], 2)
+    assert t["mean_difference"] == -1.0
+    assert t["permutation_p"] == pytest.approx(0.5)  # exact: 2 of the 4 sign flips
+    assert t["permutation_p_holm"] == t["permutation_p"]  # a family of one pair
+    assert t["wilcoxon_p"] is not None and "permutation" in s["statistics"]["primary_test"]
+    assert "Holm-adjusted" in format_summary(s)
