@@ -30,7 +30,7 @@ def test_an_outcome_formats_as_its_string():
 
 def test_an_online_row_writes_the_outcome_as_its_string():
     row = AttemptRow(step=0, counted_step=0, counted=True, food="apple", item=0, action=5,
-                     action_name="TA-90", probs=(1.0,), loss=1.0, outcome=Outcome.FAILURE,
+                     action_name="TA-90", probs=(1.0,), propensity=1.0, loss=1.0, outcome=Outcome.FAILURE,
                      reason="not_pierced", tines_touched=2, replaced="", features_checksum="0",
                      cost_estimates=(0.0,), cost_lower_bounds=None, world_seed=1, wall_time_s=0.1)
     assert type(row.to_row()["outcome"]) is str and row.to_row()["outcome"] == "failure"

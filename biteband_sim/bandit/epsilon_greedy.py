@@ -15,7 +15,7 @@ import numpy as np
 from biteband_sim.actions import N_ACTIONS
 from biteband_sim.bandit._validate import require_real
 from biteband_sim.bandit.oracle import OracleConfig
-from biteband_sim.bandit.policy import Policy, SeedLike, greedy_probs
+from biteband_sim.bandit.policy import Policy, SeedLike, greedy_probs, tie_shared_probs
 from biteband_sim.errors import ConfigError
 
 
@@ -67,6 +67,11 @@ class EpsilonGreedy(Policy):
     def _probs(self, phi: np.ndarray) -> np.ndarray:
         eps = self.epsilon
         return eps / self.n_actions + (1.0 - eps) * greedy_probs(self.oracle.predict(phi), self.rng)
+
+    def _propensities(self, phi: np.ndarray) -> np.ndarray:
+        # the greedy mass shared by the tied actions: the tie-break picks each with 1 / k
+        eps = self.epsilon
+        return eps / self.n_actions + (1.0 - eps) * tie_shared_probs(self.oracle.predict(phi))
 
 
 class Greedy(EpsilonGreedy):

@@ -25,7 +25,7 @@ from scipy.special import ndtr
 from biteband_sim.actions import N_ACTIONS
 from biteband_sim.bandit._validate import require_real
 from biteband_sim.bandit.oracle import OracleConfig
-from biteband_sim.bandit.policy import Policy, SeedLike, argmin_mask
+from biteband_sim.bandit.policy import Policy, SeedLike, tie_shared_probs
 
 # Quadrature resolution for the win probabilities (see module docstring).
 QUAD_POINTS = 1024
@@ -44,11 +44,6 @@ class LinTSConfig(OracleConfig):
         require_real(self.v, "v", low=0.0)
 
 
-def _shared_argmin(mean: np.ndarray) -> np.ndarray:
-    mask = argmin_mask(mean)
-    return mask / np.count_nonzero(mask)
-
-
 def win_probabilities(mean: np.ndarray, std: np.ndarray) -> np.ndarray:
     """P(action a has the smallest score) for independent N(mean_a, std_a^2) scores, (K,).
 
@@ -56,7 +51,7 @@ def win_probabilities(mean: np.ndarray, std: np.ndarray) -> np.ndarray:
     distribution, ties sharing the mass equally (the exact win probability of a fair draw).
     """
     if not np.any(std > 0.0):
-        return _shared_argmin(mean)
+        return tie_shared_probs(mean)
     lo = float(np.min(mean - QUAD_SIGMAS * std))
     hi = float(np.max(mean + QUAD_SIGMAS * std))
     grid = np.linspace(lo, hi, QUAD_POINTS + 1)  # (M + 1,)
@@ -73,7 +68,7 @@ def win_probabilities(mean: np.ndarray, std: np.ndarray) -> np.ndarray:
         probs[a] = float(mass[a] @ others)
     total = probs.sum()
     if not total > 0.0:  # degenerate overlap of point masses
-        return _shared_argmin(mean)
+        return tie_shared_probs(mean)
     return probs / total
 
 

@@ -19,7 +19,7 @@ import numpy as np
 from biteband_sim.actions import N_ACTIONS
 from biteband_sim.bandit._validate import check_phi, require_real
 from biteband_sim.bandit.oracle import OracleConfig
-from biteband_sim.bandit.policy import Policy, SeedLike, greedy_probs
+from biteband_sim.bandit.policy import Policy, SeedLike, greedy_probs, tie_shared_probs
 
 
 @dataclass(frozen=True)
@@ -75,3 +75,6 @@ class LinUCB(Policy):
 
     def _probs(self, phi: np.ndarray) -> np.ndarray:
         return greedy_probs(self._lcb(phi), self.rng)
+
+    def _propensities(self, phi: np.ndarray) -> np.ndarray:
+        return tie_shared_probs(self._lcb(phi))  # a tie of k lower bounds: 1 / k each

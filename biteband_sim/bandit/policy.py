@@ -14,6 +14,12 @@ Contract shared by every policy:
   ``explore`` uses no randomness.
 * ``choose(phi)`` calls ``explore`` and draws ``(action, probs)`` with the same generator
   (one uniform variate per call).
+* ``propensities(phi)`` is the probability with which ``choose`` draws each action, the
+  random tie-break included: a tie among k greedy actions gives each of them the greedy mass
+  over k (1/k for greedy and LinUCB). It is what a log records as the propensity of the
+  drawn action; it uses no randomness and changes nothing. ``explore``'s ``probs[action]``
+  (1 for greedy and LinUCB) stays the weight ``learn`` is given, as the paper's algorithms
+  define it.
 * ``learn(phi, action, cost, prob)`` feeds the oracle; ``prob = probs[action]`` is the
   propensity of the drawn action (used as ``1 / prob`` importance weight by the paper's
   policies, checked but unused by those whose reference fits the oracle unweighted).
@@ -70,6 +76,13 @@ def tie_break_argmin(scores: np.ndarray, rng: np.random.Generator) -> int:
     if tied.size == 1:
         return int(tied[0])
     return int(tied[rng.integers(tied.size)])
+
+
+def tie_shared_probs(scores: np.ndarray) -> np.ndarray:
+    """Probability 1/k on each of the k actions tying the minimum of ``scores`` (n,): the
+    chance that the uniform tie-break of ``tie_break_argmin`` picks it."""
+    mask = argmin_mask(scores)
+    return mask / np.count_nonzero(mask)
 
 
 def greedy_probs(scores: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -137,6 +150,15 @@ class Policy(abc.ABC):
         """
         return self._probs(check_phi(phi, self.dim))
 
+    def propensities(self, phi: np.ndarray) -> np.ndarray:
+        """P(``choose(phi)`` draws a) for every action, ties broken at random included,
+        an (n_actions,) array summing to 1; no randomness is used.
+
+        Raises:
+            InvalidInput: ``phi`` of the wrong shape or with NaN/Inf.
+        """
+        return self._propensities(check_phi(phi, self.dim))
+
     def choose(self, phi: np.ndarray) -> tuple[int, np.ndarray]:
         """Draw ``(action, probs)``: ``probs = explore(phi)``, ``action ~ probs``.
 
@@ -186,3 +208,8 @@ class Policy(abc.ABC):
     @abc.abstractmethod
     def _probs(self, phi: np.ndarray) -> np.ndarray:
         """Probabilities for validated (dim,) float64 features."""
+
+    def _propensities(self, phi: np.ndarray) -> np.ndarray:
+        """The draw's marginal probabilities; ``_probs`` itself for a policy whose ``_probs``
+        draws nothing (a policy that breaks ties with its generator overrides this)."""
+        return self._probs(phi)

@@ -3,7 +3,9 @@
 Per try: the food's world moves to the view pose and perceives its item (render, detect, crop),
 the featurizer maps the crop to phi (the learner never sees the food's name), the policy
 explores and draws a strategy, the simulator executes it, the binary loss (0 success, 1
-failure) is fed back with the drawn action's propensity. A discarded attempt (fewer than two
+failure) is fed back with the drawn action's probability. The row logs, beside the
+distribution the draw used (``probs``), the drawn action's propensity: the probability with which
+it was drawn, a tie broken at random included (``Policy.propensities``). A discarded attempt (fewer than two
 tines touched the item, or no item detected) is logged but neither counted nor learned from,
 and the same schedule step is tried again. The schedule counts counted attempts only; at most
 ``max_tries`` tries are made, and a trial that hits that cap ends early with the reason logged.
@@ -53,7 +55,8 @@ class AttemptRow:
     item: int  # the food's item id within the trial
     action: int
     action_name: str
-    probs: tuple[float, ...]
+    probs: tuple[float, ...]  # the distribution the draw used, after any tie was broken
+    propensity: float  # P(this action was drawn), the random tie-break included
     loss: float | None  # None for a discarded try
     outcome: Outcome
     reason: str
@@ -135,6 +138,7 @@ def _one_try(policy: Policy, featurize: Featurize, worlds: FoodWorlds, food: str
     if phi.shape != (policy.dim,):
         raise ConfigError(f"featurizer gave shape {phi.shape}, the learner needs ({policy.dim},)")
     estimates, bounds = learner_estimates(policy, phi)
+    propensities = policy.propensities(phi)  # before choose: no draw, no state change
     action, probs = policy.choose(phi)
     record = _recorded_attempt(sim, action, ctx, recorder, step, food,
                                (estimates, bounds, probs))
@@ -148,7 +152,7 @@ def _one_try(policy: Policy, featurize: Featurize, worlds: FoodWorlds, food: str
     return AttemptRow(
         step=step, counted_step=counted if is_counted else -1, counted=is_counted,
         food=food, item=item, action=action, action_name=ACTIONS[action].name,
-        probs=tuple(float(p) for p in probs), loss=loss, outcome=outcome,
+        probs=tuple(float(p) for p in probs), propensity=float(propensities[action]), loss=loss, outcome=outcome,
         reason=record.reason, tines_touched=int(record.tines_touched), replaced=replaced,
         features_checksum=digest(phi),
         cost_estimates=tuple(float(e) for e in estimates),

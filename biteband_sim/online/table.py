@@ -2,9 +2,11 @@
 
 Columns: learner, seed (the trial's seed index), step (try index, discards included),
 counted_step (-1 for a discarded try), counted, food, item, action, action_name, probs
-(list of K), loss (null when discarded), outcome, reason, tines_touched, replaced,
-features_checksum, cost_estimates (list of K), cost_lower_bounds (list of K, LinUCB only),
-world_seed, wall_time_s. Rows are sorted by (learner order, seed, step), so the file does not
+(list of K: the distribution the draw used, after any tie was broken), propensity (the
+probability with which the action was drawn, a random tie-break included: 1/k for greedy or
+LinUCB choosing among k tied actions), loss (null when discarded), outcome, reason,
+tines_touched, replaced, features_checksum, cost_estimates (list of K), cost_lower_bounds
+(list of K, LinUCB only), world_seed, wall_time_s. Rows are sorted by (learner order, seed, step), so the file does not
 depend on the number of workers; only ``wall_time_s`` differs between identical runs.
 """
 
@@ -18,7 +20,7 @@ from biteband_sim.atomic import atomic_write
 
 COLUMNS: tuple[str, ...] = (
     "learner", "seed", "step", "counted_step", "counted", "food", "item", "action",
-    "action_name", "probs", "loss", "outcome", "reason", "tines_touched", "replaced",
+    "action_name", "probs", "propensity", "loss", "outcome", "reason", "tines_touched", "replaced",
     "features_checksum", "cost_estimates", "cost_lower_bounds", "world_seed", "wall_time_s",
 )
 WALL_TIME_COLUMNS: tuple[str, ...] = ("wall_time_s",)
@@ -31,7 +33,7 @@ def _schema():  # type: ignore[no-untyped-def]
         ("learner", pa.string()), ("seed", pa.int32()), ("step", pa.int32()),
         ("counted_step", pa.int32()), ("counted", pa.bool_()), ("food", pa.string()),
         ("item", pa.int32()), ("action", pa.int8()), ("action_name", pa.string()),
-        ("probs", pa.list_(pa.float64())), ("loss", pa.float64()), ("outcome", pa.string()),
+        ("probs", pa.list_(pa.float64())), ("propensity", pa.float64()), ("loss", pa.float64()), ("outcome", pa.string()),
         ("reason", pa.string()), ("tines_touched", pa.int8()), ("replaced", pa.string()),
         ("features_checksum", pa.string()), ("cost_estimates", pa.list_(pa.float64())),
         ("cost_lower_bounds", pa.list_(pa.float64())), ("world_seed", pa.int64()),

@@ -136,3 +136,63 @@ def test_a_policy_seed_must_be_an_integer_from_zero_up_or_a_generator(seed):
     rng = np.random.default_rng(3)
     assert make_generator(rng) is rng
     assert make_generator(np.int64(4)).integers(1000) == np.random.default_rng(4).integers(1000)
+
+
+def _tied(policy, tied=(4, 5)):
+    """Teach every action but ``tied`` a loss of 1 on phi, so ``tied`` share the minimum."""
+    phi = np.array([1.0, 0.0, 0.0, 0.0])
+    for a in range(6):
+        if a not in tied:
+            policy.learn(phi, a, 1.0, 1.0)
+    return phi
+
+
+@pytest.mark.parametrize("kind", FACTORIES)
+def test_propensities_are_a_distribution_that_draws_nothing_and_changes_nothing(kind):
+    policy = FACTORIES[kind](0)
+    phi = _tied(policy)
+    before = _snapshot(policy)
+    p = policy.propensities(phi)
+    assert p.shape == (6,) and np.all(p >= 0) and p.sum() == pytest.approx(1.0, abs=1e-12)
+    after = _snapshot(policy)
+    np.testing.assert_array_equal(after[0], before[0])
+    assert after[1:] == before[1:]
+
+
+@pytest.mark.parametrize("make", [lambda s: Greedy(dim=4, lam=1.0, seed=s),
+                                  lambda s: LinUCB(dim=4, lam=1.0, alpha=0.01, seed=s)])
+def test_a_tie_of_two_gives_each_tied_action_propensity_one_half(make):
+    policy = make(0)
+    phi = _tied(policy)
+    np.testing.assert_allclose(policy.propensities(phi), [0, 0, 0, 0, 0.5, 0.5], atol=1e-15)
+    a, probs = policy.choose(phi)
+    assert a in (4, 5) and probs[a] == 1.0  # the draw's own distribution, after the tie-break
+
+
+@pytest.mark.parametrize("make", [lambda s: Greedy(dim=4, lam=1.0, seed=s),
+                                  lambda s: LinUCB(dim=4, lam=1.0, alpha=0.01, seed=s)])
+def test_untrained_greedy_and_linucb_draw_each_of_six_tied_actions_with_one_sixth(make):
+    np.testing.assert_allclose(make(0).propensities(np.ones(4)), np.full(6, 1 / 6))
+
+
+def test_epsilon_greedy_shares_its_greedy_mass_among_the_tied_actions():
+    policy = EpsilonGreedy(dim=4, lam=1.0, epsilon=0.3, seed=0)
+    phi = _tied(policy)
+    np.testing.assert_allclose(policy.propensities(phi),
+                               [0.05] * 4 + [0.05 + 0.7 / 2] * 2, atol=1e-15)
+
+
+def test_the_propensity_is_the_frequency_with_which_choose_draws_the_action():
+    policies = [Greedy(dim=4, lam=1.0, seed=s) for s in range(2000)]
+    phis = [_tied(p, tied=(1, 3, 5)) for p in policies]
+    drawn = np.bincount([p.choose(phi)[0] for p, phi in zip(policies, phis)], minlength=6)
+    expected = policies[0].propensities(phis[0])
+    np.testing.assert_allclose(expected, [0, 1 / 3, 0, 1 / 3, 0, 1 / 3], atol=1e-15)
+    np.testing.assert_allclose(drawn / drawn.sum(), expected, atol=0.04)
+
+
+@pytest.mark.parametrize("kind", ["uniform", "lints", "squarecb"])
+def test_policies_that_share_tied_mass_already_log_what_explore_gives(kind):
+    policy = FACTORIES[kind](0)
+    phi = _tied(policy)
+    np.testing.assert_allclose(policy.propensities(phi), policy.explore(phi), atol=0)

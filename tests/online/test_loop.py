@@ -91,3 +91,13 @@ def test_the_learner_never_sees_the_food_name():
 
     run_online(_policy(), spy, worlds, ["apple", "banana"], max_tries=2)
     assert len(seen) == 2  # featurize gets the context only; the policy gets phi only
+
+
+def test_the_logged_propensity_counts_a_random_tie_break():
+    # a fresh greedy learner: all six estimates tie, so each action is drawn with 1 / 6; the
+    # draw's own distribution (probs) still puts 1 on the action the tie-break picked
+    worlds, _ = _worlds({"apple": "s"})
+    row = run_online(_policy("greedy"), featurize, worlds, ["apple"], max_tries=1).rows[0]
+    assert row.probs[row.action] == 1.0
+    assert row.propensity == pytest.approx(1 / 6)
+    assert row.to_row()["propensity"] == pytest.approx(1 / 6)
