@@ -13,8 +13,11 @@ read again: ``--run experiments/results/exp1_n30`` rewrites the same RESULTS.md 
 
 RESULTS.md holds a generated preamble (per run: the inputs, the trials, the wall time, and the
 choices counted from the attempts), then per experiment the command that produced it, the
-cumulative-loss table with 95 % bootstrap intervals, convergence (Exp. 1), the paper's claims
-with their verdicts, and the figures. ``--preamble`` adds free text (caveats) under the title.
+cumulative-loss table with 95 % bootstrap intervals, convergence (Exp. 1: failures before it
+and the share of seeds that converged, each with its interval), the paired tests of every pair
+of learners (raw and Holm-adjusted p-values), the paper's claims with their verdicts, and the
+figures. A run folder written before the paired tests and the convergence intervals existed
+gets "not available in this run folder" in their place; nothing is filled in by hand. ``--preamble`` adds free text (caveats) under the title.
 
 The command shown for a run is ``--command`` if given, else the one its config.json recorded;
 either way machine paths are taken out (an absolute ``--out`` becomes ``runs/<run name>``, any
@@ -62,17 +65,39 @@ def _verdict(holds: bool | None) -> str:
     return {True: "holds", False: "does not hold", None: "not measurable"}[holds]
 
 
+def _pct(v: dict[str, Any]) -> str:
+    return f"{v['mean']:.0%} [{v['ci_low']:.0%}, {v['ci_high']:.0%}]"
+
+
+def _converged(fraction: float, ci: dict[str, Any] | None) -> str:
+    """The share of seeds that converged, with its bootstrap interval when the run has it."""
+    if ci is None:
+        return f"{fraction:.0%} (interval not available in this run folder)"
+    return _pct(ci)
+
+
+def _p_holm(raw: float | None, holm: float | None) -> str:
+    return f"{_p(raw)} (Holm {_p(holm)})"
+
+
 def _shows(claim: dict[str, Any]) -> str:
     if "permutation_p" in claim:
         diff = claim.get("mean_difference")
         diff_text = "undefined" if diff is None or not math.isfinite(diff) else f"{diff:+.2f}"
+        if "permutation_p_holm" in claim:
+            return (f"paired over {claim['n_pairs']} seeds: mean difference {diff_text}, "
+                    f"permutation p = {_p_holm(claim['permutation_p'], claim['permutation_p_holm'])}, "
+                    f"Wilcoxon p = {_p_holm(claim.get('wilcoxon_p'), claim.get('wilcoxon_p_holm'))}")
         return (f"mean difference {diff_text}, permutation p = {_p(claim['permutation_p'])}, "
-                f"Mann-Whitney p = {_p(claim.get('mann_whitney_p'))}")
+                f"Mann-Whitney p = {_p(claim.get('mann_whitney_p'))} (unpaired and uncorrected: "
+                f"paired tests not available in this run folder)")
     value = claim.get("value")
     if isinstance(value, dict) and "mean" in value:
         text = f"mean {_ci(value)}"
         if "converged_fraction" in claim:
-            text += f", converged in {claim['converged_fraction']:.0%} of seeds"
+            text += (", converged in "
+                     f"{_converged(claim['converged_fraction'], claim.get('converged_fraction_ci'))}"
+                     " of seeds")
         return text
     return json.dumps(value)
 
@@ -269,6 +294,45 @@ def preamble(runs: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
+def convergence_lines(summary: dict[str, Any]) -> list[str]:
+    """Exp. 1's convergence table: per learner and food the failures before convergence and
+    the share of seeds that converged, each with its 95 % bootstrap interval."""
+    foods = list(summary["best_sets"])
+    lines = ["Convergence (" + summary["convergence_definition"] + "): failures before "
+             "convergence, mean [95 % CI], and the share of seeds that converged [95 % "
+             "bootstrap CI].", "",
+             "| learner | " + " | ".join(foods) + " |", "|---|" + "---|" * len(foods)]
+    for learner, entry in summary["learners"].items():
+        cells = []
+        for f in foods:
+            c = entry["convergence"][f]
+            cells.append(f"{_ci(c['failures_before'])} "
+                         f"({_converged(c['converged_fraction'], c.get('converged_fraction_ci'))})")
+        lines.append(f"| {learner} | " + " | ".join(cells) + " |")
+    return lines + [""]
+
+
+def paired_test_lines(summary: dict[str, Any]) -> list[str]:
+    """The paired tests of the final cumulative losses (raw and Holm-adjusted p-values), or a
+    line saying the run folder has none."""
+    tests = summary.get("paired_tests")
+    if tests is None:
+        return ["Paired tests: not available in this run folder (its summary.json predates "
+                "them; a run of the current code writes them).", ""]
+    stats = summary.get("statistics", {})
+    lines = [f"Paired tests of the cumulative loss, seed by seed (primary: "
+             f"{stats.get('primary_test', 'paired permutation test')}; beside it "
+             f"{stats.get('secondary_test', 'Wilcoxon signed-rank')}; p-values raw and "
+             f"adjusted by {stats.get('multiple_comparisons', 'Holm')}).", "",
+             "| a vs b | seeds | mean difference (a - b) | permutation p (Holm) | "
+             "Wilcoxon p (Holm) |", "|---|---:|---:|---|---|"]
+    for t in tests:
+        lines.append(f"| {t['a']} vs {t['b']} | {t['n_pairs']} | {t['mean_difference']:+.2f} | "
+                     f"{_p_holm(t['permutation_p'], t['permutation_p_holm'])} | "
+                     f"{_p_holm(t['wilcoxon_p'], t['wilcoxon_p_holm'])} |")
+    return lines + [""]
+
+
 def section(run: dict[str, Any], command: str, figures: list[str]) -> str:
     """One experiment's part of RESULTS.md."""
     summary, config = run["summary"], run["config"]
@@ -283,15 +347,8 @@ def section(run: dict[str, Any], command: str, figures: list[str]) -> str:
         lines.append(f"| {learner} | {_ci(entry['cumulative_loss'])} | {entry['discarded_tries']} |")
     lines.append("")
     if summary["experiment"] == "exp1":
-        foods = list(summary["best_sets"])
-        lines += ["Convergence (" + summary["convergence_definition"] + "): failures before "
-                  "convergence, mean [95 % CI], and the share of seeds that converged.", "",
-                  "| learner | " + " | ".join(foods) + " |", "|---|" + "---|" * len(foods)]
-        for learner, entry in learners.items():
-            cells = [f"{_ci(entry['convergence'][f]['failures_before'])} "
-                     f"({entry['convergence'][f]['converged_fraction']:.0%})" for f in foods]
-            lines.append(f"| {learner} | " + " | ".join(cells) + " |")
-        lines.append("")
+        lines += convergence_lines(summary)
+    lines += paired_test_lines(summary)
     lines += ["| paper claim | what the simulation shows | verdict |", "|---|---|---|"]
     for claim in summary["paper_claims"]:
         lines.append(f"| {claim['claim']} | {_shows(claim)} | {_verdict(claim.get('holds'))} |")

@@ -138,3 +138,66 @@ def test_a_run_folder_without_a_summary_is_refused_in_one_line(tmp_path, capsys)
     assert _script().main(["--run", str(tmp_path / "empty"), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "has no summary.json" in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_run_folder_without_paired_tests_says_so_instead_of_inventing_them(run_folder, tmp_path):
+    text = _write(run_folder, tmp_path / "out")
+    assert "Paired tests: not available in this run folder" in text
+    assert "(unpaired and uncorrected: paired tests not available in this run folder)" in text
+
+
+def _paired_run(tmp_path: Path) -> Path:
+    """An exp2 run as the current summary writes it: paired tests, Holm, paired claims."""
+    import numpy as np
+
+    from biteband_sim.online.summary import _pair_claim
+    from biteband_sim.stats import paired_compare, with_holm
+
+    rng = np.random.default_rng(0)
+    linucb = {s: float(s % 3) for s in range(10)}
+    greedy = {s: float(s % 3) + 2 for s in range(10)}
+    pairs = [paired_compare("linucb", linucb, "greedy", greedy, rng, 999),
+             paired_compare("linucb", linucb, "uniform", dict(linucb), rng, 999)]
+    tests = [t.to_dict() for t in with_holm(pairs)]
+    run = tmp_path / "exp2_paired"
+    run.mkdir()
+    summary = {"experiment": "exp2", "food": "banana", "best_set_definition": "top set",
+               "best_sets": {"banana": ["TA-0"]}, "counted_attempts_per_trial": 3,
+               "learners": {"linucb": _learner(1.0, 0), "greedy": _learner(3.0, 0)},
+               "statistics": {"primary_test": "paired permutation test",
+                              "secondary_test": "Wilcoxon signed-rank",
+                              "multiple_comparisons": "Holm, across every pair of learners in the run"},
+               "paired_tests": tests, "paper_claims": [_pair_claim(tests, "linucb", "greedy")],
+               "incomplete_trials": []}
+    (run / "summary.json").write_text(json.dumps(summary))
+    (run / "config.json").write_text(json.dumps({"config": {"seeds": 10}}))
+    return run
+
+
+def test_paired_tests_are_reported_with_raw_and_holm_adjusted_p_values(tmp_path):
+    text = _write(_paired_run(tmp_path), tmp_path / "out")
+    assert "primary: paired permutation test" in text and "Holm, across every pair" in text
+    # ten seeds, two worse on every one: exact p = 2 / 2^10; Holm doubles it (family of two)
+    assert "| linucb vs greedy | 10 | -2.00 | 0.002 (Holm 0.004) |" in text
+    assert "| linucb vs uniform | 10 | +0.00 | 1.000 (Holm 1.000) | undefined (Holm undefined) |" in text
+    assert "paired over 10 seeds: mean difference -2.00, permutation p = 0.002 (Holm 0.004)" in text
+    assert "| linucb has a lower cumulative loss than greedy |" in text and "| holds |" in text
+
+
+def test_exp1_convergence_shows_the_share_of_seeds_with_its_interval(tmp_path):
+    run = tmp_path / "exp1_conv"
+    run.mkdir()
+    ci = {"mean": 0.9, "ci_low": 0.8, "ci_high": 1.0, "n": 30}
+    conv = {"failures_before": _ci(3.0), "converged_fraction": 0.9, "converged_fraction_ci": ci}
+    learner = {**_learner(12.0, 0), "convergence": {"banana": conv}}
+    summary = {"experiment": "exp1", "best_set_definition": "top set", "convergence_definition": "k",
+               "best_sets": {"banana": ["TA-0"]}, "counted_attempts_per_trial": 60,
+               "learners": {"greedy": learner}, "paired_tests": [], "incomplete_trials": [],
+               "paper_claims": [{"claim": "greedy converges on banana within ~10 failures in >= 90% of seeds",
+                                 "value": _ci(3.0), "converged_fraction": 0.9,
+                                 "converged_fraction_ci": ci, "holds": True}]}
+    (run / "summary.json").write_text(json.dumps(summary))
+    (run / "config.json").write_text(json.dumps({"config": {"seeds": 30}}))
+    text = _write(run, tmp_path / "out")
+    assert "| greedy | 3.0 [2.5, 3.5] (90% [80%, 100%]) |" in text
+    assert "mean 3.0 [2.5, 3.5], converged in 90% [80%, 100%] of seeds | holds |" in text
