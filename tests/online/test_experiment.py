@@ -43,6 +43,10 @@ def test_the_run_folder_holds_config_table_summary_and_figure(run_a, tiny_checkp
         assert r["replaced"] in ("", "success", "left_plate", "stuck")
         assert (r["replaced"] == "success") == (r["outcome"] == "success")
         assert len(r["probs"]) == 6 and (r["cost_lower_bounds"] is None) == (r["learner"] != "linucb")
+        assert 0 < r["propensity"] <= r["probs"][r["action"]] + 1e-12  # a tie-break only lowers it
+    first = next(r for r in rows if r["learner"] == "greedy" and r["step"] == 0)
+    assert first["propensity"] == pytest.approx(1 / 6)  # untrained: all six tied
+    assert {t["a"] + "/" + t["b"] for t in summary["paired_tests"]} == {"greedy/linucb"}
 
 
 @pytest.mark.slow
