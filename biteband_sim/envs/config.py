@@ -37,7 +37,9 @@ def check_foods(foods: str | Iterable[str] | None) -> tuple[str, ...]:
 
 @dataclass(frozen=True)
 class EnvConfig:
-    """Attributes:
+    """The environment's choices (``BiteAcquisitionEnv`` builds one from its arguments).
+
+    Attributes:
         foods: the foods the episodes are drawn from (modelled names, ``foods.FOOD_NAMES``).
         background: the items' background (``backgrounds.BACKGROUNDS``; default the bare plate).
         observation: "crop" (RGBD crop) or "context" (the featurizer's phi(x), needs
