@@ -8,7 +8,9 @@ import gymnasium
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
+from gymnasium.vector import AutoresetMode
 
+from biteband_sim.actions import ACTIONS
 from biteband_sim.envs import ENV_ID, BiteAcquisitionEnv
 from biteband_sim.envs.bite_acquisition import check_action, reward_of, step_info
 from biteband_sim.errors import ConfigError, InvalidChoice
@@ -135,16 +137,20 @@ def test_the_same_seed_gives_the_same_episodes_and_the_constructors_seed_is_the_
 
 
 @pytest.mark.slow
-def test_it_runs_as_two_environments_in_separate_processes():
-    envs = gymnasium.make_vec(ENV_ID, num_envs=2, vectorization_mode="async",
-                              vector_kwargs={"context": "spawn"}, foods="carrot")
+def test_it_runs_as_two_environments_in_separate_processes_one_attempt_a_step():
+    envs = gymnasium.make_vec(ENV_ID, num_envs=2, vectorization_mode="async", foods="carrot",
+                              vector_kwargs={"context": "spawn",
+                                             "autoreset_mode": AutoresetMode.SAME_STEP})
     try:
         obs, info = envs.reset(seed=[3, 4])
         assert obs.shape == (2, 4, 144, 144) and list(info["food"]) == ["carrot", "carrot"]
         assert info["world_seed"][0] != info["world_seed"][1]
-        obs, reward, terminated, truncated, info = envs.step(np.array([0, 5]))
-        assert terminated.all() and not truncated.any() and reward.shape == (2,)
-        assert set(info["outcome"]) <= {"success", "failure", "discarded"}
+        for actions in ([0, 5], [1, 2]):
+            obs, reward, terminated, truncated, info = envs.step(np.array(actions))
+            assert terminated.all() and not truncated.any() and reward.shape == (2,)
+            assert obs.shape == (2, 4, 144, 144)  # the next items, perceived by the autoreset
+            assert set(info["final_info"]["outcome"]) <= {"success", "failure", "discarded"}
+            assert list(info["final_info"]["action_name"]) == [ACTIONS[a].name for a in actions]
     finally:
         envs.close()
 
