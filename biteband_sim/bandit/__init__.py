@@ -35,7 +35,7 @@ from biteband_sim.bandit.squarecb import SquareCB, SquareCBConfig
 from biteband_sim.bandit.stats import mean_ci95
 from biteband_sim.bandit.synthetic import SyntheticConfig, SyntheticLog, make_synthetic_log
 from biteband_sim.bandit.uniform import UniformRandom
-from biteband_sim.bandit.warm_start import warm_start
+from biteband_sim.bandit.warm_start import warm_start, warm_start_bandit
 
 __all__ = [
     "REGISTRY",
@@ -80,4 +80,5 @@ __all__ = [
     "save_dataset",
     "save_policy",
     "warm_start",
+    "warm_start_bandit",
 ]

@@ -12,6 +12,11 @@ answers an action with a cost from that item's loss vector:
 ``"auto"`` picks ``"full"`` when the data set carries ``full_loss`` and ``"dr"`` otherwise.
 The environment owns its generator, separate from the policy's, so every policy run with the
 same environment seed on DR costs sees the same context sequence.
+
+Context order: ``"iid"`` (the tuning environment) draws every new context uniformly with
+replacement; ``"passes"`` serves the pool in passes, each a fresh random permutation of all
+items, so after ``k`` full passes every item has been served exactly ``k`` times (the bandit
+warm start's order, ``warm_start.warm_start_bandit``).
 """
 
 from __future__ import annotations
@@ -28,6 +33,8 @@ from biteband_sim.errors import InvalidChoice
 
 CostSource = Literal["auto", "dr", "full"]
 COST_SOURCES: tuple[str, ...] = ("auto", "dr", "full")
+ContextOrder = Literal["iid", "passes"]
+CONTEXT_ORDERS: tuple[str, ...] = ("iid", "passes")
 
 
 class BiteEnvironment:
@@ -38,17 +45,31 @@ class BiteEnvironment:
         costs: (m, n_actions) cost of every action on every item.
         binary: whether costs are binary losses (then Algorithm 1's re-draw-on-success rule).
         rng: the environment's generator (context draws only).
+        order: ``"iid"`` (uniform draws with replacement) or ``"passes"`` (shuffled passes).
+
+    Raises:
+        DatasetError: features and costs disagree in shape.
+        InvalidChoice: an unknown ``order``.
     """
 
     def __init__(
-        self, features: np.ndarray, costs: np.ndarray, binary: bool, rng: np.random.Generator
+        self,
+        features: np.ndarray,
+        costs: np.ndarray,
+        binary: bool,
+        rng: np.random.Generator,
+        order: ContextOrder = "iid",
     ) -> None:
         if features.ndim != 2 or costs.shape != (features.shape[0], costs.shape[-1]):
             raise DatasetError(f"features {features.shape} and costs {costs.shape} disagree")
+        if order not in CONTEXT_ORDERS:
+            raise InvalidChoice("context order", order, CONTEXT_ORDERS)
         self.features = features
         self.costs = costs
         self.binary = binary
         self.rng = rng
+        self.order = order
+        self._pass: list[int] = []  # items left in the current pass ("passes" order), reversed
         self.context_id = self._draw()
 
     @property
@@ -82,7 +103,11 @@ class BiteEnvironment:
         return cost
 
     def _draw(self) -> int:
-        return int(self.rng.integers(self.n_contexts))
+        if self.order == "iid":
+            return int(self.rng.integers(self.n_contexts))
+        if not self._pass:
+            self._pass = [int(i) for i in self.rng.permutation(self.n_contexts)[::-1]]
+        return self._pass.pop()
 
 
 def pool_costs(

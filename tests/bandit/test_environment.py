@@ -3,6 +3,7 @@ import pytest
 
 from biteband_sim.bandit import BiteEnvironment, DatasetError, make_environment, pool_costs
 from biteband_sim.bandit import InvalidInput
+from biteband_sim.errors import InvalidChoice
 
 
 def test_binary_costs_redraw_only_after_a_success():
@@ -42,3 +43,19 @@ def test_environment_context_is_read_only_and_actions_are_checked(small_log):
         env.context()[0] = 1.0
     with pytest.raises(InvalidInput, match=r"\[0, 6\)"):
         env.step(6)
+
+
+def test_passes_serve_every_item_once_per_pass_in_a_seeded_order():
+    n = 7
+    features, costs = np.arange(2.0 * n).reshape(n, 2), np.zeros((n, 6))
+    env = BiteEnvironment(features, costs, binary=False, rng=np.random.default_rng(0), order="passes")
+    served = []
+    for _ in range(3 * n):
+        served.append(env.context_id)
+        env.step(0)
+    assert all(sorted(served[k * n:(k + 1) * n]) == list(range(n)) for k in range(3))
+    assert served[:n] != served[n:2 * n]  # a fresh permutation each pass
+    again = BiteEnvironment(features, costs, False, np.random.default_rng(0), order="passes")
+    assert again.context_id == served[0]
+    with pytest.raises(InvalidChoice, match="valid: iid, passes"):
+        BiteEnvironment(features, costs, False, np.random.default_rng(0), order="sorted")
