@@ -5,9 +5,10 @@
     summary = run_experiment(exp1_config(seeds=3), Path("runs/exp1"), workers=2)
 
 Modules, one concept each: ``defaults`` (every default: checkpoints, data, PAPER_16,
-hyper-parameters), ``seeding`` (the SeedSequence tree), ``learners`` (the six policies by
-name), ``schedule``, ``worlds`` (one persistent Simulator per food), ``loop`` (Algorithm 1),
-``trial`` (one learner x seed as a pure job), ``pretrain`` (Experiment 2's DR warm start),
+hyper-parameters), ``seeding`` (the SeedSequence tree), ``learner_names`` (the six kinds and
+LinUCB's ``linucb_a<alpha>`` sweep), ``learners`` (the policies by name), ``schedule``,
+``worlds`` (one persistent Simulator per food), ``loop`` (Algorithm 1), ``trial`` (one learner
+x seed as a pure job), ``pretrain`` (Experiment 2's warm start: bandit or full feedback),
 ``best_sets`` and ``convergence`` (the Fig. 6 metrics), ``stats`` (bootstrap, tests),
 ``summary``, ``table`` (attempts.parquet), ``run_folder``, ``figures``, ``recording``,
 ``experiment`` (end to end), ``cli``. See ``docs/experiments.md``. Names resolve lazily so the

@@ -22,7 +22,8 @@ from biteband_sim.online import defaults
 
 def _common(p: argparse.ArgumentParser, default_out: str) -> None:
     p.add_argument("--learners", default=",".join(defaults.LEARNERS),
-                   help=f"comma-separated learners (default all): {', '.join(defaults.LEARNERS)}")
+                   help=f"comma-separated learners (default all six): {', '.join(defaults.LEARNERS)}, "
+                        "or linucb_a<alpha> (LinUCB at that alpha)")
     p.add_argument("--seeds", type=int, default=defaults.DEFAULT_SEEDS,
                    help="trials per learner (default %(default)s; the reported study uses >= 30)")
     add_seed(p, "experiment seed")
@@ -61,15 +62,29 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
 
     p2 = subparsers.add_parser(
         "exp2", help="Experiment 2: adapt a pretrained theta to banana or carrot (paper Figs. 7, 8)",
-        description=("theta pretrained (doubly robust warm start) on the logged attempts of the "
-                     "paper's 16-type food set minus the held-out foods, then 20 attempts on the "
-                     "unseen food, 5 on a seen one, 5 more on the unseen food."))
+        description=("theta pretrained on the logged attempts of the paper's 16-type food set "
+                     "minus the held-out foods (by default each learner is run in the doubly "
+                     "robust environment over them with bandit feedback, --warm-start bandit), "
+                     "then 20 attempts on the unseen food, 5 on a seen one, 5 more on the unseen "
+                     "food. Reports LinUCB at each of --linucb-alphas."))
     p2.add_argument("--food", required=True, help=f"unseen food: {', '.join(defaults.EXP2_FOODS)}")
     _common(p2, defaults.DEFAULT_OUT["exp2"])
     p2.add_argument("--logged", default=None, help="logged data set (.npz) with the checkpoint's features")
     p2.add_argument("--blocks", default=None, metavar="N1,N2,N3",
                     help="counted attempts of the three blocks: unseen food, seen food, unseen "
                          "food again (default: the paper's 20,5,5)")
+    p2.add_argument("--warm-start", default=defaults.EXP2_WARM_START, metavar="MODE",
+                    help="how theta is pretrained: bandit (each learner run in the doubly robust "
+                         "environment over the pretraining rows, seeing only its chosen action's "
+                         "DR loss) or full (every action fitted on every row's DR loss vector); "
+                         "default %(default)s")
+    p2.add_argument("--pretrain-rounds", default=None, metavar="N",
+                    help="rounds of the bandit warm start (default: one pass, every pretraining "
+                         "row once in a seeded random order; more rounds run further passes)")
+    p2.add_argument("--linucb-alphas", default=",".join(f"{a:g}" for a in defaults.EXP2_LINUCB_ALPHAS),
+                    metavar="A1,A2,...",
+                    help="also report LinUCB at each alpha (learners linucb_a<alpha>; the --alpha "
+                         "one is the linucb learner itself); 'none' for no sweep (default %(default)s)")
     p2.set_defaults(func=_run_exp2)
 
     b = subparsers.add_parser(
@@ -150,8 +165,11 @@ def _run_exp2(args: argparse.Namespace) -> int:
             kw["logged"] = args.logged
         if args.blocks:
             kw["blocks"] = _blocks(args.food, args.blocks)
-        config = exp2_config(args.food, learners=csv_list(args.learners), seeds=args.seeds,
-                             seed=args.seed, best_sets=args.best_sets, params=_params(args), **kw)
+        config = exp2_config(args.food, linucb_alphas=_alphas(args.linucb_alphas),
+                             learners=csv_list(args.learners), seeds=args.seeds, seed=args.seed,
+                             best_sets=args.best_sets, params=_params(args),
+                             warm_start=_warm_start(args.warm_start),
+                             pretrain_rounds=_rounds(args.pretrain_rounds), **kw)
         args.out = Path(str(args.out).format(food=args.food))
         return config, args.out
 
@@ -176,6 +194,48 @@ def _blocks(food: str, text: str) -> tuple[tuple[str, int], ...]:
     if len(counts) != len(schedule) or min(counts, default=0) < 1:
         raise ConfigError(f"--blocks takes {len(schedule)} integers >= 1 (e.g. 20,5,5), got {text!r}")
     return tuple((f, n) for (f, _), n in zip(schedule, counts))
+
+
+def _warm_start(text: str) -> str:
+    """``--warm-start``: one of ``defaults.WARM_STARTS``. Raises InvalidChoice."""
+    from biteband_sim.errors import InvalidChoice
+
+    if text not in defaults.WARM_STARTS:
+        raise InvalidChoice("--warm-start mode", text, defaults.WARM_STARTS)
+    return text
+
+
+def _rounds(text: str | None) -> int | None:
+    """``--pretrain-rounds N``: an integer >= 1 (None: one pass). Raises ConfigError."""
+    from biteband_sim.errors import ConfigError
+
+    if text is None:
+        return None
+    try:
+        rounds = int(text)
+    except ValueError:
+        rounds = 0
+    if rounds < 1:
+        raise ConfigError(f"--pretrain-rounds takes an integer >= 1 (default: one pass over the "
+                          f"pretraining rows), got {text!r}")
+    return rounds
+
+
+def _alphas(text: str) -> tuple[float, ...]:
+    """``--linucb-alphas A1,A2,...``: numbers >= 0, or ``none``. Raises ConfigError."""
+    import math
+
+    from biteband_sim.errors import ConfigError
+
+    if text.strip().lower() in ("none", ""):
+        return ()
+    try:
+        alphas = tuple(float(a) for a in csv_list(text))
+    except ValueError:
+        alphas = (-1.0,)
+    if not alphas or any(not (math.isfinite(a) and a >= 0) for a in alphas):
+        raise ConfigError(f"--linucb-alphas takes numbers >= 0 (e.g. 0.01,0.1,1,3,10) or none, got {text!r}")
+    return alphas
 
 
 def _run_best_sets(args: argparse.Namespace) -> int:

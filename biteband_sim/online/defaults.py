@@ -37,6 +37,16 @@ EXP2_SCHEDULES: dict[str, tuple[tuple[str, int], ...]] = {
 # drawn from the experiment seed (the paper: ~8,000 attempts for banana, ~3,000 for carrot).
 EXP2_PRETRAIN_ROWS: dict[str, int | None] = {"banana": None, "carrot": 3000}
 EXP2_FOODS: tuple[str, ...] = tuple(EXP2_SCHEDULES)
+# How theta is pretrained (bandit.warm_start): "bandit", each learner run in the doubly robust
+# environment over the pretraining rows with its own choices (the default, the paper's
+# simulated environment), or "full", every action fitted on every row's DR loss vector.
+WARM_STARTS: tuple[str, ...] = ("bandit", "full")
+EXP2_WARM_START = "bandit"
+# Bandit warm start rounds: None = one pass, every pretraining row served once in a seeded order.
+EXP2_PRETRAIN_ROUNDS: int | None = None
+# Experiment 2 reports LinUCB at each of these alphas (issue 31; the paper found LinUCB flat over
+# orders of magnitude of alpha and ran 0.01, Sec. IV-A).
+EXP2_LINUCB_ALPHAS: tuple[float, ...] = (0.01, 0.1, 1.0, 3.0, 10.0)
 
 # The 16 food types of Feng et al. 2019's SPANet data set, which the paper's Experiment 2
 # pretrained on: the 18 modelled foods minus pineapple and red grape (added later for the

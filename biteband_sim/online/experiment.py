@@ -29,8 +29,10 @@ from biteband_sim.online.trial_cache import TrialCache
 from biteband_sim.worker_pool import LOCAL, Backend, map_trials
 
 SEEDING = ("world(food, generation) = SeedSequence(seed, spawn_key=(0, seed_index, FOOD_NAMES.index(food), "
-           "generation)); policy = SeedSequence(seed, spawn_key=(1, LEARNERS.index(learner), seed_index)); "
-           "pretraining subsample = SeedSequence(seed, spawn_key=(2,)); statistics = spawn_key (3, k)")
+           "generation)); policy = SeedSequence(seed, spawn_key=(1, LEARNERS.index(kind), seed_index)); "
+           "pretraining subsample = SeedSequence(seed, spawn_key=(2,)); statistics = spawn_key (3, k); "
+           "bandit warm start: row order = spawn_key (4, 0), the learner's draws = spawn_key "
+           "(4, 1, LEARNERS.index(kind)), once per learner (kind: linucb for linucb_a<alpha>)")
 RECORDED_SEED_INDEX = 0  # --record-dir records every try of seed index 0 of each learner
 
 
@@ -161,6 +163,8 @@ def _write_results(config: ExperimentConfig, out: Path, results: list[TrialResul
     write_attempts(rows, out / "attempts.parquet")
     info = [{"learner": r.learner, "seed": r.seed_index, "completed": r.completed,
              "stop_reason": r.stop_reason, "pretrain_rows": r.pretrain_rows,
+             "pretrain_rounds": r.pretrain_rounds,
+             "pretrain_action_counts": list(r.pretrain_action_counts),
              "wall_time_s": r.wall_time_s} for r in results]
     from biteband_sim.online.figures import write_figures
     from biteband_sim.online.summary import summarize

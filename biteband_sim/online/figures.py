@@ -18,7 +18,7 @@ import numpy as np
 
 from biteband_sim.atomic import atomic_write
 from biteband_sim.online.config import ExperimentConfig
-from biteband_sim.online.learners import LABELS
+from biteband_sim.online.learners import label
 
 def _plt():  # type: ignore[no-untyped-def]
     import matplotlib
@@ -45,7 +45,7 @@ def _curves(ax: Any, config: ExperimentConfig, summary: dict[str, Any]) -> dict[
         mean = np.array([np.nan if v is None else v for v in c["mean"]], float)
         low = np.array([np.nan if v is None else v for v in c["ci_low"]], float)
         high = np.array([np.nan if v is None else v for v in c["ci_high"]], float)
-        (line,) = ax.plot(x, mean, label=LABELS[learner], lw=1.8)
+        (line,) = ax.plot(x, mean, label=label(learner), lw=1.8)
         ax.fill_between(x, low, high, color=line.get_color(), alpha=0.18, lw=0)
         colours[learner] = line.get_color()
     ax.set_xlabel("counted attempt")
@@ -86,7 +86,8 @@ def fig7(config: ExperimentConfig, summary: dict[str, Any], out: Path) -> Path:
                 va="top", fontsize=9)
         start += n
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0, 0.93))
-    ax.set_title(f"Experiment 2 ({config.food}): cumulative loss, mean and 95 % band over {config.seeds} seeds")
+    ax.set_title(f"Experiment 2 ({config.food}): cumulative loss, mean and 95 % band over "
+                 f"{config.seeds} seeds\ntheta_0: {config.warm_start_label}", fontsize=10)
     fig.tight_layout()
     path = _save(fig, out / "fig7_cumulative_loss.png")
     plt.close(fig)
@@ -110,7 +111,8 @@ def fig8(config: ExperimentConfig, summary: dict[str, Any], out: Path) -> Path |
         start += n
     ax.set_xlabel("counted attempt")
     ax.set_ylabel("UCB of success (max over rolls)")
-    ax.set_title(f"Experiment 2 ({config.food}): LinUCB's estimate per fork pitch, seed {data['seed']}")
+    ax.set_title(f"Experiment 2 ({config.food}): LinUCB's estimate per fork pitch, seed "
+                 f"{data['seed']}\ntheta_0: {config.warm_start_label}", fontsize=10)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()

@@ -1,4 +1,5 @@
-"""The six learners of the experiments, built by name with the recorded hyper-parameters."""
+"""The learners of the experiments, built by name with the recorded hyper-parameters: the six
+kinds and LinUCB's alpha sweep (``linucb_a<alpha>``, see ``learner_names``)."""
 
 from __future__ import annotations
 
@@ -12,11 +13,19 @@ from biteband_sim.bandit import EpsilonGreedy, Greedy, LinTS, LinUCB, Policy, Sq
 from biteband_sim.errors import ConfigError, InvalidChoice
 from biteband_sim.online import defaults
 from biteband_sim.online.defaults import LEARNERS
+from biteband_sim.online.learner_names import SWEEP_PATTERN, canonical_learner, sweep_alpha
 
 LABELS: dict[str, str] = {
     "greedy": "greedy", "epsilon_greedy": "epsilon-greedy", "linucb": "LinUCB",
     "lints": "LinTS", "squarecb": "SquareCB", "uniform": "uniform random",
 }
+
+
+
+def label(name: str) -> str:
+    """The learner's name in tables and figures (``LinUCB a=0.1`` for a sweep member)."""
+    alpha = sweep_alpha(name)
+    return LABELS[name] if alpha is None else f"LinUCB a={alpha:g}"
 
 
 @dataclass(frozen=True)
@@ -43,24 +52,33 @@ class LearnerParams:
 
 
 def check_learners(names: tuple[str, ...] | list[str]) -> tuple[str, ...]:
-    """Validate learner names; returns them in the canonical order, without repeats.
+    """Validate learner names; returns them in the canonical order (the kinds in ``LEARNERS``
+    order, then the sweep members by alpha), spelled canonically, without repeats.
 
     Raises:
         InvalidChoice: an unknown name (the message lists the valid ones).
         ConfigError: no learner at all.
     """
-    names = tuple(names)
-    if not names:
-        raise ConfigError(f"give at least one learner; valid: {', '.join(LEARNERS)}")
-    for name in names:
-        if name not in LEARNERS:
-            raise InvalidChoice("learner", name, LEARNERS)
-    return tuple(n for n in LEARNERS if n in names)
+    given = {canonical_learner(n) for n in names}
+    if not given:
+        raise ConfigError(f"give at least one learner; valid: {', '.join((*LEARNERS, SWEEP_PATTERN))}")
+    sweep = sorted((n for n in given if n not in LEARNERS), key=lambda n: sweep_alpha(n) or 0.0)
+    return tuple(n for n in LEARNERS if n in given) + tuple(sweep)
+
+
+def linucb_alpha(name: str, params: LearnerParams) -> float | None:
+    """The confidence width the learner ``name`` runs LinUCB at; None for the other kinds."""
+    alpha = sweep_alpha(name)
+    if alpha is not None:
+        return alpha
+    return params.alpha if name == "linucb" else None
 
 
 def make_policy(name: str, dim: int, params: LearnerParams, rng: np.random.Generator) -> Policy:
     """A fresh policy (theta = 0) called ``name`` over ``dim`` features, drawing from ``rng``."""
     common = {"n_actions": N_ACTIONS, "dim": int(dim), "lam": params.lam, "seed": rng}
+    if sweep_alpha(name) is not None:
+        return LinUCB(**common, alpha=sweep_alpha(name))
     if name == "greedy":
         return Greedy(**common)
     if name == "epsilon_greedy":
@@ -74,7 +92,7 @@ def make_policy(name: str, dim: int, params: LearnerParams, rng: np.random.Gener
                         gamma_exponent=params.squarecb_gamma_exponent)
     if name == "uniform":
         return UniformRandom(**common)
-    raise InvalidChoice("learner", name, LEARNERS)
+    raise InvalidChoice("learner", name, (*LEARNERS, SWEEP_PATTERN))
 
 
 def learner_estimates(policy: Policy, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:

@@ -1,25 +1,57 @@
-"""Experiment 2's pretraining: the logged attempts theta is warm-started from (DR estimate).
+"""Experiment 2's pretraining: the logged attempts theta is warm-started from.
 
 The rows are the logged data set's attempts on ``pretrain_foods`` (the paper's 16-type set
 minus the held-out foods); with ``pretrain_rows`` a subsample of that size is drawn without
-replacement from the experiment seed (the same rows for every learner and trial). Every
-learner then starts from the same doubly robust fit (``bandit.warm_start``, ``"dr"``): the fit
-is made once per process and copied into each trial's policy.
+replacement from the experiment seed (the same rows for every learner and trial). Two modes
+(``ExperimentConfig.warm_start``):
+
+* ``"bandit"`` (the default): each learner is run in the doubly robust environment over those
+  rows (``bandit.warm_start_bandit``: one pass in a seeded random order unless
+  ``pretrain_rounds`` says otherwise), with its own choices and propensities, so each action's
+  ``A`` and ``b`` reflect how often that learner tried it. The run is made once per learner
+  and experiment seed (``seeding.pretrain_generators``) and copied into each of its trials.
+* ``"full"``: every learner starts from the same doubly robust full-feedback fit
+  (``bandit.warm_start``, ``"dr"``), made once and copied into each trial's policy.
+
+Either fit is cached per process (one at a time: each holds K (d x d) matrices). Only the
+oracle is copied: a trial's policy keeps its own generator and starts its round counter at 0
+in both modes (so SquareCB's schedule starts afresh on the unseen food either way).
 """
 
 from __future__ import annotations
 
 import copy
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from biteband_sim.bandit import LoggedDataset, Policy, UniformRandom, load_dataset, warm_start
+from biteband_sim.bandit import (LoggedDataset, Policy, UniformRandom, load_dataset, warm_start,
+                                 warm_start_bandit)
 from biteband_sim.bandit.oracle import RegressionOracle
 from biteband_sim.online.errors import ExperimentInputError
-from biteband_sim.online.seeding import subsample_generator
+from biteband_sim.online.learners import LearnerParams, make_policy
+from biteband_sim.online.seeding import pretrain_generators, subsample_generator
 
-_CACHE: dict[tuple[object, ...], tuple[RegressionOracle, int]] = {}
+
+@dataclass(frozen=True, eq=False)
+class Pretraining:
+    """A pretrained oracle and what went into it.
+
+    Attributes:
+        oracle: the fitted oracle (copy it with ``install_oracle``).
+        rows: logged rows it was pretrained on.
+        rounds: rounds of the bandit warm start (0 for the full-feedback one).
+        action_counts: (K,) how often each action was tried (bandit) or fitted (full: rows each).
+    """
+
+    oracle: RegressionOracle
+    rows: int
+    rounds: int
+    action_counts: tuple[int, ...]
+
+
+_CACHE: dict[tuple[object, ...], Pretraining] = {}
 
 
 def pretrain_rows(dataset: LoggedDataset, foods: tuple[str, ...], rows: int | None,
@@ -55,19 +87,53 @@ def load_logged(path: str | Path) -> LoggedDataset:
 
 def pretrained_oracle(logged: str, foods: tuple[str, ...], rows: int | None, seed: int,
                       dim: int, lam: float) -> tuple[RegressionOracle, int]:
-    """The DR warm-started oracle and the number of rows it saw (cached per process)."""
-    key = (str(Path(logged).resolve()), Path(logged).stat().st_mtime_ns, foods, rows, seed, dim, lam)
+    """The full-feedback (DR) warm-started oracle and the number of rows it saw (cached per
+    process); ``pretrain(..., "full", ...)`` without the bookkeeping."""
+    fit = pretrain(logged, foods, rows, seed, dim, "uniform", LearnerParams(lam=lam), "full")
+    return fit.oracle, fit.rows
+
+
+def pretrain(logged: str, foods: tuple[str, ...], rows: int | None, seed: int, dim: int,
+             learner: str, params: LearnerParams, mode: str,
+             rounds: int | None = None) -> Pretraining:
+    """``learner``'s pretrained oracle under warm start ``mode`` (cached per process).
+
+    ``"full"`` fits are shared by every learner (only lambda matters); ``"bandit"`` runs are
+    the learner's own, drawn from ``seeding.pretrain_generators(seed, learner)``.
+
+    Raises:
+        ExperimentInputError: a missing data set, too few rows, or features of another d.
+    """
+    path = Path(logged)
+    who = (learner, params) if mode == "bandit" else ()
+    key = (str(path.resolve()), path.stat().st_mtime_ns if path.is_file() else None, foods,
+           rows, seed, dim, params.lam, mode, rounds, who)
     if key not in _CACHE:
         data = pretrain_rows(load_logged(logged), foods, rows, seed)
         if data.dim != dim:
             raise ExperimentInputError(
                 f"logged data set {logged} has d = {data.dim} features, the checkpoint d = {dim}; "
                 "export the data set with the experiment's checkpoint")
-        proto = UniformRandom(dim=dim, lam=lam, seed=0)
-        warm_start(proto, data, "dr")
+        fit = _bandit_fit(data, seed, learner, params, rounds) if mode == "bandit" \
+            else _full_fit(data, params.lam)
         _CACHE.clear()  # one fit per process: each holds K (d x d) matrices
-        _CACHE[key] = (proto.oracle, data.n)
+        _CACHE[key] = fit
     return _CACHE[key]
+
+
+def _full_fit(data: LoggedDataset, lam: float) -> Pretraining:
+    proto = UniformRandom(dim=data.dim, lam=lam, seed=0)
+    warm_start(proto, data, "dr")
+    return Pretraining(proto.oracle, data.n, 0, tuple([data.n] * proto.n_actions))
+
+
+def _bandit_fit(data: LoggedDataset, seed: int, learner: str, params: LearnerParams,
+                rounds: int | None) -> Pretraining:
+    env_rng, policy_rng = pretrain_generators(seed, learner)
+    policy = make_policy(learner, data.dim, params, policy_rng)
+    result = warm_start_bandit(policy, data, env_rng, rounds)
+    counts = np.bincount(result.actions, minlength=policy.n_actions)
+    return Pretraining(policy.oracle, data.n, int(result.actions.size), tuple(int(c) for c in counts))
 
 
 def install_oracle(policy: Policy, oracle: RegressionOracle) -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from biteband_sim.online.learners import LABELS
+from biteband_sim.online.learners import label
 
 
 def _ci(x: dict[str, Any] | None, digits: int = 1) -> str:
@@ -20,9 +20,13 @@ def format_summary(summary: dict[str, Any]) -> str:
     title = summary["experiment"] + (f" ({summary['food']})" if summary.get("food") else "")
     T = summary["counted_attempts_per_trial"]
     lines.append(f"{title}: cumulative loss over {T} counted attempts, mean [bootstrap 95% CI]")
+    warm = summary.get("warm_start")
+    if warm and warm.get("mode"):
+        rounds = f", {warm['rounds']} rounds run" if warm.get("rounds") else ""
+        lines.append(f"theta_0: {warm['label']}{rounds}")
     foods = list(summary["best_sets"])
     for learner, e in summary["learners"].items():
-        row = f"  {LABELS[learner]:15s} {_ci(e['cumulative_loss']):>20s}"
+        row = f"  {label(learner):15s} {_ci(e['cumulative_loss']):>20s}"
         row += f"  ({e['completed_trials']}/{e['trials']} trials complete, {e['discarded_tries']} discards)"
         lines.append(row)
         if summary["experiment"] == "exp1":

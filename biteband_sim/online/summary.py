@@ -17,6 +17,7 @@ from biteband_sim.online import defaults
 from biteband_sim.online.best_sets import DEFINITION, BestSetTable
 from biteband_sim.online.config import ExperimentConfig
 from biteband_sim.online.convergence import CONVERGENCE_DEFINITION, convergence
+from biteband_sim.online.learners import linucb_alpha
 from biteband_sim.online.seeding import stats_generator
 from biteband_sim.online.stats import bootstrap_mean_ci, compare
 
@@ -100,6 +101,7 @@ def summarize(config: ExperimentConfig, rows: list[dict[str, Any]], best: BestSe
     summary: dict[str, Any] = {
         "experiment": config.experiment,
         "food": config.food,
+        "warm_start": warm_start_entry(config, trial_info),
         "best_set_definition": DEFINITION,
         "convergence_definition": CONVERGENCE_DEFINITION,
         "best_sets": {f: list(best.for_food(f).actions) for f in config.foods},
@@ -110,11 +112,35 @@ def summarize(config: ExperimentConfig, rows: list[dict[str, Any]], best: BestSe
         "incomplete_trials": [t for t in trial_info if not t["completed"]],
         "paper_claims": _claims(config, per_learner, tests),
     }
+    sweep = alpha_sweep(config, per_learner)
+    if sweep:
+        summary["linucb_alpha_sweep"] = sweep
     if config.experiment == "exp2" and "linucb" in config.learners and (("linucb", 0) in trials):
         summary["fig8"] = {"learner": "linucb", "seed": 0,
                            "foods": [r["food"] for r in trials[("linucb", 0)]],
                            "success_ucb_per_pitch": ucb_per_pitch(trials[("linucb", 0)])}
     return summary
+
+
+def warm_start_entry(config: ExperimentConfig, trial_info: list[dict[str, Any]]) -> dict[str, Any]:
+    """How theta was pretrained: mode, rounds run and the label every output carries; per
+    learner, how often each action was tried (bandit) or fitted (full) in the pretraining."""
+    counts = {t["learner"]: t.get("pretrain_action_counts") for t in trial_info}
+    rounds = max((int(t.get("pretrain_rounds", 0)) for t in trial_info), default=0)
+    return {"mode": config.warm_start, "rounds_option": config.pretrain_rounds,
+            "rounds": rounds if config.warm_start == "bandit" else None,
+            "label": config.warm_start_label, "action_counts": counts}
+
+
+def alpha_sweep(config: ExperimentConfig, per_learner: dict[str, Any]) -> list[dict[str, Any]]:
+    """LinUCB's cumulative loss per alpha, over every LinUCB learner run (by alpha); empty when
+    fewer than two alphas ran."""
+    runs = sorted((linucb_alpha(n, config.params), n) for n in config.learners
+                  if linucb_alpha(n, config.params) is not None)
+    if len(runs) < 2:
+        return []
+    return [{"alpha": a, "learner": n, "cumulative_loss": per_learner[n]["cumulative_loss"]}
+            for a, n in runs]
 
 
 def _learner_entry(config: ExperimentConfig, rows: list[dict[str, Any]],

@@ -1,7 +1,7 @@
 """One trial (one learner, one seed index) as a pure function, for the worker pool.
 
 ``run_trial(TrialJob)`` builds the learner from its seed, pretrains it if the experiment says
-so, builds the trial's per-food worlds and runs the online loop. The featurizer and the
+so (``pretrain``: the learner's own bandit warm start, or the shared full-feedback fit), builds the trial's per-food worlds and runs the online loop. The featurizer and the
 pretrained oracle are loaded once per process. Results depend only on the job, never on the
 process or the number of workers.
 """
@@ -36,6 +36,8 @@ class TrialResult:
     stop_reason: str
     pretrain_rows: int
     wall_time_s: float
+    pretrain_rounds: int = 0  # rounds of the bandit warm start (0: full-feedback or none)
+    pretrain_action_counts: tuple[int, ...] = ()  # (K,) tries per action in the pretraining
 
 
 def load_featurizer(path: str) -> Any:
@@ -61,13 +63,13 @@ def run_trial(job: TrialJob) -> TrialResult:
     featurizer = load_featurizer(cfg.checkpoint)
     policy = make_policy(job.learner, featurizer.dim, cfg.params,
                          policy_generator(cfg.seed, job.learner, job.seed_index))
-    n_pretrain = 0
+    fit = None
     if cfg.pretrain_foods:
-        from biteband_sim.online.pretrain import install_oracle, pretrained_oracle
+        from biteband_sim.online.pretrain import install_oracle, pretrain
 
-        oracle, n_pretrain = pretrained_oracle(cfg.logged, cfg.pretrain_foods, cfg.pretrain_rows,
-                                               cfg.seed, featurizer.dim, cfg.params.lam)
-        install_oracle(policy, oracle)
+        fit = pretrain(cfg.logged, cfg.pretrain_foods, cfg.pretrain_rows, cfg.seed, featurizer.dim,
+                       job.learner, cfg.params, cfg.warm_start, cfg.pretrain_rounds)
+        install_oracle(policy, fit.oracle)
     worlds = FoodWorlds(cfg.seed, job.seed_index, cfg.stuck_discards, background=cfg.background)
     hook = None
     if job.record_dir is not None:
@@ -80,4 +82,5 @@ def run_trial(job: TrialJob) -> TrialResult:
         worlds.close()
     rows = [{"learner": job.learner, "seed": job.seed_index, **r.to_row()} for r in log.rows]
     return TrialResult(job.learner, job.seed_index, rows, log.completed, log.stop_reason,
-                       n_pretrain, round(time.perf_counter() - wall0, 3))
+                       0 if fit is None else fit.rows, round(time.perf_counter() - wall0, 3),
+                       0 if fit is None else fit.rounds, () if fit is None else fit.action_counts)

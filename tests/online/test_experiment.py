@@ -146,9 +146,19 @@ def test_a_short_experiment_2_pretrains_and_draws_figures_7_and_8(tiny_checkpoin
                                action=rng.integers(0, 6, n), loss=rng.integers(0, 2, n).astype(float),
                                propensity=np.full(n, 1 / 6)), logged)
     cfg = exp2_config("banana", blocks=(("banana", 1), ("grape", 1), ("banana", 1)), learners=("linucb",),
-                      seeds=1, checkpoint=str(tiny_checkpoint), logged=str(logged), best_sets=str(best_sets_file))
+                      linucb_alphas=(0.01, 3.0), seeds=1, checkpoint=str(tiny_checkpoint),
+                      logged=str(logged), best_sets=str(best_sets_file))
     summary = run_experiment(cfg, tmp_path / "run", progress=False)
-    assert summary["pretrain_rows"] == int(np.sum(np.arange(n) % 16 != PAPER_16.index("banana")))
+    rows = int(np.sum(np.arange(n) % 16 != PAPER_16.index("banana")))
+    assert summary["pretrain_rows"] == rows
+    warm = summary["warm_start"]
+    assert warm["mode"] == "bandit" and warm["rounds"] == rows and "bandit-feedback" in warm["label"]
+    assert set(warm["action_counts"]) == {"linucb", "linucb_a3"}
+    assert sum(warm["action_counts"]["linucb_a3"]) == rows
+    assert [(s["alpha"], s["learner"]) for s in summary["linucb_alpha_sweep"]] == [(0.01, "linucb"),
+                                                                                  (3.0, "linucb_a3")]
+    written = json.loads((tmp_path / "run" / "config.json").read_text())["config"]
+    assert (written["warm_start"], written["pretrain_rounds"]) == ("bandit", None)
     assert {"fig7_cumulative_loss.png", "fig8_ucb_per_pitch.png"} <= {p.name for p in (tmp_path / "run").iterdir()}
     assert [b["food"] for b in summary["learners"]["linucb"]["blocks"]] == ["banana", "grape", "banana"]
     ucb = summary["fig8"]["success_ucb_per_pitch"]
@@ -263,7 +273,7 @@ def test_an_experiment_2_whose_driver_is_killed_resumes_to_the_undisturbed_run_f
                                action=rng.integers(0, 6, n), loss=rng.integers(0, 2, n).astype(float),
                                propensity=np.full(n, 1 / 6)), logged)
     argv = ["exp2", "--food", "banana", "--blocks", "1,1,1", "--learners", "greedy,linucb",
-            "--seeds", "1", "--checkpoint", str(tiny_checkpoint), "--logged", str(logged),
+            "--linucb-alphas", "none", "--seeds", "1", "--checkpoint", str(tiny_checkpoint), "--logged", str(logged),
             "--best-sets", str(best_sets_file), "--no-progress", "--json", "--out"]
     out = tmp_path / "run"
     _kill_after_the_first_trial(kill_when, [*argv, str(out)], out)

@@ -1,10 +1,11 @@
 import numpy as np
 import pytest
 
-from biteband_sim.bandit import LoggedDataset, save_dataset
+from biteband_sim.bandit import LoggedDataset, UniformRandom, load_dataset, save_dataset, warm_start
+from biteband_sim.online import pretrain as pretrain_module
 from biteband_sim.online.errors import ExperimentInputError
 from biteband_sim.online.learners import LearnerParams, make_policy
-from biteband_sim.online.pretrain import install_oracle, pretrain_rows, pretrained_oracle
+from biteband_sim.online.pretrain import install_oracle, pretrain, pretrain_rows, pretrained_oracle
 
 
 def _dataset(n=60, d=5, seed=0):
@@ -43,3 +44,44 @@ def test_every_learner_gets_its_own_copy_of_the_same_fit(tmp_path):
     assert not np.allclose(p1.theta, p2.theta)  # the copies are independent
     with pytest.raises(ExperimentInputError, match="d = 5 features, the checkpoint d = 7"):
         pretrained_oracle(str(path), ("apple",), None, 0, dim=7, lam=100.0)
+
+
+def _logged(tmp_path, n=120, d=5):
+    path = tmp_path / "logged.npz"
+    save_dataset(_dataset(n=n, d=d), path)
+    return str(path)
+
+
+def test_full_warm_start_is_todays_fit_matrix_for_matrix(tmp_path):
+    path = _logged(tmp_path)
+    fit = pretrain(path, ("apple", "banana"), None, 0, 5, "linucb", LearnerParams(), "full")
+    reference = UniformRandom(dim=5, lam=100.0, seed=0)
+    warm_start(reference, pretrain_rows(load_dataset(path), ("apple", "banana"), None, 0), "dr")
+    for a in range(6):
+        np.testing.assert_array_equal(fit.oracle.gram(a), reference.oracle.gram(a))
+        np.testing.assert_array_equal(fit.oracle.inverse(a), reference.oracle.inverse(a))
+        np.testing.assert_array_equal(fit.oracle.rhs(a), reference.oracle.rhs(a))
+    assert fit.rounds == 0 and fit.action_counts == (60,) * 6
+    assert pretrain(path, ("apple", "banana"), None, 0, 5, "greedy", LearnerParams(), "full") is fit
+
+
+def test_bandit_warm_start_is_each_learners_own_and_flows_from_the_seed(tmp_path):
+    path = _logged(tmp_path)
+    foods, params = ("apple", "banana", "grape"), LearnerParams(lam=1.0)
+
+    def fit(learner, seed=0, rounds=None):
+        f = pretrain(path, foods, None, seed, 5, learner, params, "bandit", rounds)
+        return f, [f.oracle.gram(a) for a in range(6)]
+
+    greedy, g1 = fit("greedy")
+    assert greedy.rows == greedy.rounds == 90 and sum(greedy.action_counts) == 90
+    assert not all(np.array_equal(g1[0], g) for g in g1[1:])  # each action its own A
+    pretrain_module._CACHE.clear()
+    _, fresh = fit("greedy", seed=0)
+    assert all(np.array_equal(x, y) for x, y in zip(g1, fresh))  # same seed, same matrices
+    uniform, _ = fit("uniform")
+    assert uniform.action_counts != greedy.action_counts
+    other, _ = fit("uniform", seed=1)
+    assert other.action_counts != uniform.action_counts or \
+        not np.array_equal(other.oracle.gram(0), uniform.oracle.gram(0))
+    assert fit("greedy", rounds=200)[0].rounds == 200

@@ -129,3 +129,20 @@ def test_a_folder_holding_only_temp_files_of_a_killed_write_counts_as_empty(tmp_
     (out / ".config.json.x1.tmp").write_text("{")  # killed while claiming the folder
     check_run_folder(out, "k" * 64, force=False)
     assert remove_debris(out) == [out / ".config.json.x1.tmp"] and not any(out.iterdir())
+
+
+def test_a_resume_with_another_warm_start_mode_or_rounds_is_refused(tmp_path):
+    from biteband_sim.online.config import exp2_config
+    from biteband_sim.online.experiment import experiment_key
+
+    inputs = {"checkpoint": {"sha256": "c"}, "logged": {"sha256": "l"}, "best_set_table": {"sha256": "b"}}
+    bandit = experiment_key(exp2_config("banana"), inputs)
+    full = experiment_key(exp2_config("banana", warm_start="full"), inputs)
+    longer = experiment_key(exp2_config("banana", pretrain_rounds=20_000), inputs)
+    assert len({bandit, full, longer}) == 3
+    assert experiment_key(exp2_config("banana"), inputs) == bandit
+    _claim(tmp_path / "run", bandit, "exp2")
+    for other in (full, longer):
+        with pytest.raises(RunFolderError, match="different experiment, exp2"):
+            check_run_folder(tmp_path / "run", other, force=False, resume=True)
+    check_run_folder(tmp_path / "run", bandit, force=False, resume=True)

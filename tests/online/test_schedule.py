@@ -43,4 +43,6 @@ def test_config_round_trips_through_its_dict():
 
     cfg = exp2_config("banana", seeds=4, learners=("linucb", "greedy"))
     again = ExperimentConfig.from_dict(cfg.to_dict())
-    assert again == cfg and again.learners == ("greedy", "linucb")
+    assert again == cfg and again.learners == ("greedy", "linucb", "linucb_a0.1", "linucb_a1",
+                                               "linucb_a3", "linucb_a10")
+    assert again.warm_start == "bandit" and again.pretrain_rounds is None

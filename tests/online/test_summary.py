@@ -44,3 +44,29 @@ def test_summary_of_a_hand_made_log(best_sets_file):
     claims = [c for c in s["paper_claims"] if "converges on grape" in c["claim"]]
     assert claims and claims[0]["holds"] is False
     assert "greedy" in format_summary(s)
+
+
+def test_an_experiment_2_summary_names_its_warm_start_and_linucbs_alpha_sweep(best_sets_file):
+    from biteband_sim.online.config import exp2_config
+
+    cfg = exp2_config("banana", blocks=(("banana", 1), ("grape", 1), ("banana", 1)), seeds=1,
+                      learners=("linucb",), linucb_alphas=(0.01, 3.0), best_sets=str(best_sets_file),
+                      logged="unused.npz")
+    foods = ["banana", "grape", "banana"]
+    rows = [{**_row(name, 0, i, f, 4, float(i == 0 and name == "linucb")), "cost_lower_bounds": [0.5] * 6}
+            for name in cfg.learners for i, f in enumerate(foods)]
+    info = [{"learner": n, "seed": 0, "completed": True, "pretrain_rounds": 40,
+             "pretrain_action_counts": [30, 2, 2, 2, 2, 2]} for n in cfg.learners]
+    s = summarize(cfg, rows, load_best_sets(best_sets_file), info)
+    assert s["warm_start"]["mode"] == "bandit" and s["warm_start"]["rounds"] == 40
+    assert s["warm_start"]["action_counts"]["linucb_a3"] == [30, 2, 2, 2, 2, 2]
+    assert [(x["alpha"], x["learner"], x["cumulative_loss"]["mean"]) for x in s["linucb_alpha_sweep"]] == [
+        (0.01, "linucb", 1.0), (3.0, "linucb_a3", 0.0)]
+    text = format_summary(s)
+    assert "theta_0: bandit-feedback warm start (one pass in the DR environment), 40 rounds run" in text
+    assert "LinUCB a=3" in text
+    full = exp2_config("banana", blocks=cfg.blocks, seeds=1, learners=("linucb",), linucb_alphas=(),
+                       best_sets=str(best_sets_file), logged="unused.npz", warm_start="full")
+    s = summarize(full, rows[:3], load_best_sets(best_sets_file), info[:1])
+    assert s["warm_start"]["rounds"] is None and "linucb_alpha_sweep" not in s
+    assert "theta_0: full-feedback warm start" in format_summary(s)
