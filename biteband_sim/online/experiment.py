@@ -65,11 +65,20 @@ def check_inputs(config: ExperimentConfig) -> tuple[BestSetTable, dict[str, Any]
     return best, inputs
 
 
+# Config fields added after run folders were written, and the values those folders had: at
+# such a value a field stays out of the key, so an earlier folder keeps its identity (Exp. 1:
+# no warm start; Exp. 2: the full-feedback one).
+LATER_FIELDS: dict[str, tuple[object, ...]] = {"warm_start": (None, "full"), "pretrain_rounds": (None,)}
+
+
 def experiment_key(config: ExperimentConfig, inputs: dict[str, Any]) -> str:
     """The identity of a run: config plus the content hashes of its inputs (paths aside)."""
     cfg = config.to_dict()
     for name in ("checkpoint", "logged", "best_sets"):
         cfg.pop(name, None)
+    for name, earlier in LATER_FIELDS.items():
+        if cfg.get(name) in earlier:
+            cfg.pop(name)
     hashes = {k: v["sha256"] for k, v in inputs.items()}
     return canonical_key({"config": cfg, "inputs": hashes})
 

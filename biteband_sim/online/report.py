@@ -22,7 +22,8 @@ def format_summary(summary: dict[str, Any]) -> str:
     lines.append(f"{title}: cumulative loss over {T} counted attempts, mean [bootstrap 95% CI]")
     warm = summary.get("warm_start")
     if warm and warm.get("mode"):
-        rounds = f", {warm['rounds']} rounds run" if warm.get("rounds") else ""
+        one_pass = warm.get("rounds") and warm.get("rounds_option") is None
+        rounds = f", {warm['rounds']} rounds" if one_pass else ""
         lines.append(f"theta_0: {warm['label']}{rounds}")
     foods = list(summary["best_sets"])
     for learner, e in summary["learners"].items():

@@ -146,3 +146,19 @@ def test_a_resume_with_another_warm_start_mode_or_rounds_is_refused(tmp_path):
         with pytest.raises(RunFolderError, match="different experiment, exp2"):
             check_run_folder(tmp_path / "run", other, force=False, resume=True)
     check_run_folder(tmp_path / "run", bandit, force=False, resume=True)
+
+
+def test_run_folders_written_before_the_warm_start_option_keep_their_identity():
+    from biteband_sim.online.config import canonical_key, exp1_config, exp2_config
+    from biteband_sim.online.experiment import experiment_key
+
+    inputs = {"checkpoint": {"sha256": "c"}, "best_set_table": {"sha256": "b"}}
+
+    def earlier_key(config):  # the key as it was computed before the two fields existed
+        cfg = {k: v for k, v in config.to_dict().items()
+               if k not in ("checkpoint", "logged", "best_sets", "warm_start", "pretrain_rounds")}
+        return canonical_key({"config": cfg, "inputs": {k: v["sha256"] for k, v in inputs.items()}})
+
+    assert experiment_key(exp1_config(), inputs) == earlier_key(exp1_config())
+    full = exp2_config("banana", warm_start="full")
+    assert experiment_key(full, inputs) == earlier_key(full)

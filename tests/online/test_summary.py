@@ -63,7 +63,7 @@ def test_an_experiment_2_summary_names_its_warm_start_and_linucbs_alpha_sweep(be
     assert [(x["alpha"], x["learner"], x["cumulative_loss"]["mean"]) for x in s["linucb_alpha_sweep"]] == [
         (0.01, "linucb", 1.0), (3.0, "linucb_a3", 0.0)]
     text = format_summary(s)
-    assert "theta_0: bandit-feedback warm start (one pass in the DR environment), 40 rounds run" in text
+    assert "theta_0: bandit-feedback warm start (one pass in the DR environment), 40 rounds" in text
     assert "LinUCB a=3" in text
     full = exp2_config("banana", blocks=cfg.blocks, seeds=1, learners=("linucb",), linucb_alphas=(),
                        best_sets=str(best_sets_file), logged="unused.npz", warm_start="full")
