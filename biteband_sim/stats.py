@@ -106,9 +106,10 @@ def _mean_difference(a: np.ndarray, b: np.ndarray, axis: int = -1) -> np.ndarray
 def paired_permutation_p(a: np.ndarray, b: np.ndarray, rng: np.random.Generator,
                          resamples: int) -> float:
     """Two-sided paired permutation p-value of ``mean(a - b)`` (a, b: (n,), paired by index):
-    1.0 when every difference is zero."""
+    1.0 when every difference is zero, or for a single pair (both of its sign flips are as
+    extreme as the observed difference)."""
     a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
-    if not np.any(a != b):
+    if not np.any(a != b) or len(a) < 2:
         return 1.0
     res = scipy_stats.permutation_test((a, b), _mean_difference, permutation_type="samples",
                                        vectorized=True, n_resamples=int(resamples),

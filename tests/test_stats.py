@@ -95,3 +95,9 @@ def test_holm_is_applied_across_the_family_of_pairs():
     assert tests[0].permutation_p_holm == pytest.approx(2 * tests[0].permutation_p)
     assert tests[1].permutation_p_holm == 1.0 and tests[1].wilcoxon_p_holm is None
     assert tests[0].to_dict()["seeds"] == list(range(10))
+
+
+def test_a_single_pair_has_the_exact_sign_flip_p_value_one():
+    from biteband_sim.stats import paired_permutation_p
+
+    assert paired_permutation_p(np.array([3.0]), np.array([1.0]), np.random.default_rng(0), 100) == 1.0
