@@ -125,7 +125,7 @@ class CollectReport:
 
 
 def new_manifest(config: CollectConfig, attempt_config: Any) -> Manifest:
-    return Manifest(seed=config.seed, attempt_config=dataclasses.asdict(attempt_config),
+    return Manifest(seed=config.seed, attempt_config=attempt_config.identity_dict(),
                     all_actions=config.all_actions, package_version=__version__,
                     code=code_identity().to_json_dict())
 

@@ -26,6 +26,7 @@ from biteband_sim.evaluation.proportions import wilson_interval
 from biteband_sim.evaluation.trials import TrialSpec, run_trial
 from biteband_sim.foods import FOOD_NAMES
 from biteband_sim.primitives.types import Outcome
+from biteband_sim.runner.physics_params import DEFAULT_PHYSICS, PhysicsParams
 from biteband_sim.seed import check_seed
 from biteband_sim.worker_pool import LOCAL, Backend
 
@@ -41,6 +42,7 @@ class TableConfig:
     workers: int = 1
     real_backgrounds: tuple[str, ...] = ("isolated",)
     background: str = "isolated"
+    physics: PhysicsParams = DEFAULT_PHYSICS  # the global physics parameters (calibration)
 
     def __post_init__(self) -> None:
         check_background(self.background)
@@ -133,8 +135,11 @@ def trial_key(spec: TrialSpec) -> str:
 
 
 def partial_config(config: TableConfig) -> dict[str, object]:
-    """What determines the table's trials (the worker count does not)."""
-    return {k: v for k, v in asdict(config).items() if k != "workers"}
+    """What determines the table's trials (the worker count does not; the physics parameters
+    only where they are not the defaults, so partial files written before they existed
+    resume)."""
+    return {k: v for k, v in asdict(config).items()
+            if k != "workers" and not (k == "physics" and config.physics.is_default)}
 
 
 def _decode(value: list[str]) -> tuple[Outcome, str]:
@@ -148,7 +153,7 @@ def run_success_table(config: TableConfig, progress: bool = True,
     tabulate. With ``partial`` (opened), the trials it holds are reused and each fresh one is
     appended to it as it finishes."""
     ids = {a.name: a.action_id for a in ACTIONS}
-    specs = [TrialSpec(f, ids[a], t, config.seed, config.background)
+    specs = [TrialSpec(f, ids[a], t, config.seed, config.background, config.physics)
              for f in config.foods for a in config.actions for t in range(config.trials)]
     results = map_resumable(_outcome_and_reason, specs, [trial_key(s) for s in specs], partial,
                             lambda r: [r[0].value, r[1]], _decode, config.workers,

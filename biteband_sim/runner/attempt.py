@@ -10,6 +10,7 @@ from biteband_sim.errors import ConfigError
 from biteband_sim.perception.config import PerceptionConfig
 from biteband_sim.primitives import PrimitiveConfig
 from biteband_sim.primitives.types import Outcome
+from biteband_sim.runner.physics_params import PhysicsParams
 
 
 @dataclass(frozen=True)
@@ -25,6 +26,8 @@ class AttemptConfig:
         max_sim_s: hard limit on one attempt's simulated time in [s].
         image_hz: rate of wrist images in a recording in [Hz].
         perception: how the item is perceived (default: the wrist camera).
+        physics: the global physics parameters a calibration fits (``runner.physics_params``;
+            the defaults are the physics as it was before they existed).
     """
 
     control_hz: float = 50.0
@@ -38,6 +41,7 @@ class AttemptConfig:
     ik: IKConfig = field(default_factory=IKConfig)
     motion: MotionLimits = field(default_factory=MotionLimits)
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
+    physics: PhysicsParams = field(default_factory=PhysicsParams)
 
     def __post_init__(self) -> None:
         if not 10.0 <= self.control_hz <= 250.0:
@@ -46,6 +50,14 @@ class AttemptConfig:
             raise ConfigError("aim_noise_m and axis_noise_rad must be >= 0")
         if not self.max_sim_s > 0 or self.settle_s < 0 or not self.image_hz > 0:
             raise ConfigError("max_sim_s and image_hz must be > 0, settle_s >= 0")
+
+    def identity_dict(self) -> dict[str, object]:
+        """``asdict(self)`` as a data set's manifest records it: ``physics`` only where it is
+        not the default, so data sets collected before it existed keep their config hash."""
+        out = asdict(self)
+        if self.physics.is_default:
+            del out["physics"]
+        return out
 
 
 @dataclass(frozen=True)

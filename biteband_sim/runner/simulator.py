@@ -114,7 +114,7 @@ class Simulator:
     def _new_item(self, initial: bool = False) -> None:
         self._replace_pending = False
         q_now = None if initial else self.arm_qpos().copy()
-        item = self.food_type.sample(self._item_rng)
+        item = self.config.physics.scale_item(self.food_type.sample(self._item_rng))
         layout = sample_layout(self.background, self._domain_rng)
         self.item: FoodItem = place_item(item, layout, self._domain_rng)
         composed = compose_scene(self.item, layout)
@@ -232,8 +232,9 @@ class Simulator:
         top_z = float(np.max(verts @ R.T[:, 2] + pos[2]))
         yaw = float(np.arctan2(R[1, 0], R[0, 0]))
         cfg = self.config
-        centre = pos + np.array([*self._aim_rng.normal(0.0, cfg.aim_noise_m, 2), 0.0])
-        yaw += float(self._aim_rng.normal(0.0, cfg.axis_noise_rad))
+        aim_noise_m, axis_noise_rad = cfg.physics.aim_noise(cfg.aim_noise_m, cfg.axis_noise_rad)
+        centre = pos + np.array([*self._aim_rng.normal(0.0, aim_noise_m, 2), 0.0])
+        yaw += float(self._aim_rng.normal(0.0, axis_noise_rad))
         return centre, max(top_z, float(centre[2])), yaw
 
     def move_to_view_pose(self) -> None:
@@ -269,8 +270,8 @@ class Simulator:
         self.move_to_view_pose()
         mujoco.mj_forward(self.model, self.data)
         if self._perceiver is None:
-            self._perceiver = ContextPerceiver(self.scene, self.config.perception,
-                                               self._sensor_rng)
+            perception = self.config.physics.perception_config(self.config.perception)
+            self._perceiver = ContextPerceiver(self.scene, perception, self._sensor_rng)
         self.last_perception = self._perceiver.perceive(self.data)
         return self.last_perception.context
 
