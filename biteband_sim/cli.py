@@ -6,6 +6,7 @@ Subcommands:
     biteband tune ...            (see ``biteband_sim.bandit.cli``)
     biteband success-table ...   (see ``biteband_sim.evaluation.cli``)
     biteband stress ...          (see ``biteband_sim.evaluation.cli``)
+    biteband calibrate / cv ...  (see ``biteband_sim.fitting.cli``)
     biteband foods [--json]      (see ``biteband_sim.foods.cli``)
     biteband train-featurizer / featurize / export-features  (see ``biteband_sim.features.cli``)
     biteband collect / dataset info / dataset bias  (see ``biteband_sim.dataset.cli``)
@@ -176,6 +177,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     register_studies(subparsers)
     register_foods(subparsers)
+    from biteband_sim.fitting.cli import register as register_fitting
+
+    register_fitting(subparsers)
     from biteband_sim.features.cli import register as register_featurizer
 
     register_featurizer(subparsers)

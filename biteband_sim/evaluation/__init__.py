@@ -37,6 +37,8 @@ _EXPORTS = {
     "cells_with_real_data": "biteband_sim.evaluation.noise_floor",
     "format_floor": "biteband_sim.evaluation.noise_floor",
     "perfect_simulator_floor": "biteband_sim.evaluation.noise_floor",
+    "perfect_draws": "biteband_sim.evaluation.noise_floor",
+    "agreeing_foods": "biteband_sim.evaluation.noise_floor",
     "pool_tables": "biteband_sim.evaluation.pooled",
     "BackgroundScore": "biteband_sim.evaluation.by_background",
     "score_backgrounds": "biteband_sim.evaluation.by_background",

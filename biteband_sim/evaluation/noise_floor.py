@@ -168,6 +168,23 @@ def perfect_simulator_floor(cells: list[RealCell], draws: int = 20000, seed: int
     Raises:
         ConfigError: an unknown prior, or fewer than 1 draw.
     """
+    s = perfect_draws(cells, draws, seed, prior)
+    k = np.array([c.real_successes for c in cells], dtype=float)
+    n = np.array([c.real_trials for c in cells], dtype=float)
+    m = np.array([c.sim_counted for c in cells])
+    mae = np.mean(np.abs(s / m - k / n), axis=1)
+    return Floor(tuple(cells), prior, mae, _agreeing(cells, s / m))
+
+
+def perfect_draws(cells: list[RealCell] | tuple[RealCell, ...], draws: int = 20000,
+                  seed: int = 0, prior: str = "jeffreys") -> np.ndarray:
+    """A perfect simulator's successes, (draws, cells): per draw, each cell's true rate from
+    its posterior given the real k of n (``prior``), its successes binomial over the cell's
+    counted simulated attempts.
+
+    Raises:
+        ConfigError: an unknown prior, or fewer than 1 draw.
+    """
     if prior not in PRIORS:
         raise ConfigError(f"prior must be one of {', '.join(PRIORS)}, got {prior!r}")
     if draws < 1:
@@ -178,9 +195,15 @@ def perfect_simulator_floor(cells: list[RealCell], draws: int = 20000, seed: int
     m = np.array([c.sim_counted for c in cells])
     rng = np.random.default_rng(seed)
     p = rng.beta(k + a, n - k + a, size=(draws, len(cells)))
-    s = rng.binomial(m, p)
-    mae = np.mean(np.abs(s / m - k / n), axis=1)
-    return Floor(tuple(cells), prior, mae, _agreeing(cells, s / m))
+    return rng.binomial(m, p)
+
+
+def agreeing_foods(cells: list[RealCell] | tuple[RealCell, ...],
+                   sim_rates: np.ndarray) -> np.ndarray:
+    """Per row of ``sim_rates`` (draws x cells, one cell per food x strategy), the number of
+    foods whose simulated best strategy agrees with the real best within the real noise, by
+    ``SuccessTable.best_agrees``' rule."""
+    return _agreeing(cells, sim_rates)
 
 
 def _agreeing(cells: list[RealCell] | tuple[RealCell, ...], sim_rates: np.ndarray) -> np.ndarray:
