@@ -110,9 +110,23 @@ def sampler_seed(study_seed: int, evaluations_done: int) -> int:
     return int(seq.generate_state(1, dtype=np.uint32)[0])
 
 
+def import_optuna() -> Any:
+    """The ``optuna`` module.
+
+    Raises:
+        CalibrationError: Optuna is not installed (the message names the extra).
+    """
+    try:
+        import optuna
+    except ImportError:
+        raise CalibrationError("biteband calibrate needs Optuna: pip install -e "
+                               "'.[calibrate]'") from None
+    return optuna
+
+
 def make_sampler(kind: str, study_seed: int, evaluations_done: int) -> Any:
     """The Optuna sampler for the next point."""
-    import optuna
+    optuna = import_optuna()
 
     seed = sampler_seed(study_seed, evaluations_done)
     if check_sampler(kind) == "cmaes":
@@ -120,4 +134,5 @@ def make_sampler(kind: str, study_seed: int, evaluations_done: int) -> Any:
     return optuna.samplers.TPESampler(seed=seed)
 
 
-__all__ = ["SAMPLERS", "SearchSpace", "check_sampler", "make_sampler", "sampler_seed"]
+__all__ = ["SAMPLERS", "SearchSpace", "check_sampler", "import_optuna", "make_sampler",
+           "sampler_seed"]

@@ -35,7 +35,7 @@ from biteband_sim.fitting.errors import CalibrationError
 from biteband_sim.fitting.evaluations import (Evaluation, append_evaluation, best_evaluation,
                                               evaluations_csv, read_evaluations)
 from biteband_sim.fitting.model import CellModel
-from biteband_sim.fitting.search import SearchSpace, check_sampler, make_sampler
+from biteband_sim.fitting.search import SearchSpace, check_sampler, import_optuna, make_sampler
 from biteband_sim.runner.physics_params import PARAMETERS, PhysicsParams
 
 FORMAT_NAME = "biteband-calibration"
@@ -176,6 +176,7 @@ def run_study(root: Path, config: StudyConfig, model: CellModel, real: RealCount
     Raises:
         CalibrationError: the folder policy (module docstring).
     """
+    import_optuna()  # before the folder is touched: a missing Optuna leaves nothing behind
     folder = StudyFolder(root)
     folder.open(study_identity(config, model, real), config, resume, force)
     study = _optuna_study(folder, config)
@@ -201,7 +202,7 @@ def run_study(root: Path, config: StudyConfig, model: CellModel, real: RealCount
 
 
 def _optuna_study(folder: StudyFolder, config: StudyConfig) -> Any:
-    import optuna
+    optuna = import_optuna()
     from optuna.storages import JournalStorage
     from optuna.storages.journal import JournalFileBackend
 
