@@ -50,7 +50,12 @@ class AttemptConfig:
 
 @dataclass(frozen=True)
 class AttemptRecord:
-    """What one attempt produced (the CLI's JSON, plus the physical facts behind it)."""
+    """What one attempt produced (the CLI's JSON, plus the physical facts behind it).
+
+    ``haptic``: the post hoc haptic features of the attempt's F/T trace, in
+    ``primitives.haptics.HAPTIC_FEATURES`` order (units there); empty in a record built by
+    code that predates them.
+    """
 
     food: str
     action: str
@@ -70,9 +75,11 @@ class AttemptRecord:
     item_replaced: bool
     item_split: bool = False  # the item is split along a tine row (now or in an earlier attempt)
     background: str = "isolated"
+    haptic: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "outcome", Outcome(self.outcome))
+        object.__setattr__(self, "haptic", tuple(float(v) for v in self.haptic))
 
     def to_json_dict(self) -> dict[str, object]:
         """The record as JSON-ready values; the outcome as its string."""

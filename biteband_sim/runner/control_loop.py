@@ -4,6 +4,8 @@ At the control rate (``AttemptConfig.control_hz``), one tick is: observe (F/T wr
 tool pose) -> state machine -> Cartesian set-point -> mink IK -> joint servo targets -> physics
 for one control period at 500 Hz, watched by the force guard in the pushing phases. The loop
 ends when the state machine says the attempt is done; its last ``Command`` carries the result.
+Every tick's observation also goes into the attempt's haptic trace (``haptic``: the F/T
+reading, the tool position and the phase the tick ran in, what ``primitives.haptics`` reads).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import numpy as np
 from biteband_sim.control.cartesian import CartesianSetpoint
 from biteband_sim.errors import PlanningError
 from biteband_sim.primitives import SkewerPrimitive
+from biteband_sim.primitives.haptics import HapticTraceLog
 from biteband_sim.primitives.types import Command, Phase, SkewerPlan
 from biteband_sim.runner.record_hooks import tick_values
 from biteband_sim.runner.wrist_camera import WristRenderer
@@ -70,6 +73,8 @@ class ControlLoop:
         self._tick = 0
         self._tool_site = m.site(sim.scene.names.tool_site).id
         self._peak_wrench: np.ndarray | None = None
+        self.haptic = HapticTraceLog(np.asarray(plan.approach_dir, dtype=np.float64))
+        self._phase = Phase.MOVE_ABOVE  # the phase the motion before the next tick followed
 
     def run(self) -> Command:
         """Tick until the state machine is done; returns its last command (with the result)."""
@@ -93,6 +98,8 @@ class ControlLoop:
         wrench = self._peak_wrench if self._peak_wrench is not None else sim.read_wrench()
         obs = sim.observer.observe(d, wrench, self._reached, self.planning_error)
         command = self._primitive.step(obs)
+        self.haptic.add(obs, self._phase)
+        self._phase = command.phase
         self._log_tick(wrench, command)
         return command
 

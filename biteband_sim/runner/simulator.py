@@ -37,6 +37,7 @@ from biteband_sim.physics.hot_loop import HotLoop
 from biteband_sim.physics.hot_loop import available as hot_loop_available
 from biteband_sim.physics.skewer import SkewerModel
 from biteband_sim.primitives import MachineState, SkewerPrimitive, plan_skewer
+from biteband_sim.primitives.haptics import haptic_features, no_contact_features
 from biteband_sim.primitives.outcome import planning_failed_reason
 from biteband_sim.primitives.types import AttemptResult, Outcome
 from biteband_sim.runner.attempt import AttemptConfig, AttemptRecord
@@ -55,6 +56,11 @@ from biteband_sim.seed import check_seed
 VIEW_JOINT_SPEED_RAD_S = 0.6
 VIEW_SETTLE_S = 0.25
 VIEW_POSE_TOLERANCE_RAD = 1e-3
+
+
+def _rounded(values: np.ndarray) -> tuple[float, ...]:
+    """Haptic features as the record keeps them (rounded as its other physical facts)."""
+    return tuple(round(float(v), 6) for v in values)
 
 
 _IK_MODEL_CACHE: dict[str, tuple[mujoco.MjModel, str]] = {}
@@ -316,10 +322,11 @@ class Simulator:
         if recorder is not None and hasattr(recorder, "log_plan"):
             recorder.log_plan(float(self.data.time), **plan_values(plan, planning_error))
         primitive = SkewerPrimitive(plan, self.config.primitive)
-        command = ControlLoop(self, plan, primitive, planning_error, recorder, t0).run()
-        res = command.result
+        loop = ControlLoop(self, plan, primitive, planning_error, recorder, t0)
+        res = loop.run().result
         assert res is not None
-        record = self._attempt_record(action, res, primitive.state, t0, steps0, wall0)
+        record = self._attempt_record(action, res, primitive.state, t0, steps0, wall0,
+                                      haptic_features(loop.haptic.trace()))
         return self._close_attempt(record, recorder, res.outcome is Outcome.SUCCESS)
 
     def _replace_item_if_due(self, context: PerceivedContext | None) -> None:
@@ -350,8 +357,10 @@ class Simulator:
         return self.perceive()
 
     def _attempt_record(self, action: Action, res: AttemptResult, state: MachineState | None,
-                        t0: float, steps0: int, wall0: float) -> AttemptRecord:
-        """The record of a finished primitive run (``item_replaced`` set later)."""
+                        t0: float, steps0: int, wall0: float,
+                        haptic: np.ndarray) -> AttemptRecord:
+        """The record of a finished primitive run (``item_replaced`` set later); ``haptic``:
+        its trace's ``primitives.haptics`` features."""
         return AttemptRecord(
             food=self.item.food, action=action.name, action_id=action.action_id, seed=self.seed,
             attempt_index=self.attempts_made, outcome=res.outcome.value, reason=res.reason,
@@ -365,6 +374,7 @@ class Simulator:
             item_replaced=False,
             item_split=self.skewer.split,
             background=self.background,
+            haptic=_rounded(haptic),
         )
 
     def _close_attempt(self, record: AttemptRecord, recorder: Recorder | None,
@@ -392,5 +402,5 @@ class Simulator:
             tines_pierced=0, peak_force_n=0.0, food_mass_kg=round(self.item.mass_kg, 6),
             hold_force_n=0.0, sim_time_s=0.0, wall_time_s=round(time.perf_counter() - wall0, 4),
             physics_steps=0, item_replaced=False, item_split=self.skewer.split,
-            background=self.background)
+            background=self.background, haptic=_rounded(no_contact_features()))
         return self._close_attempt(record, recorder, False)
