@@ -13,12 +13,15 @@ In memory a ``LoggedDataset``; on disk a NumPy ``.npz`` or an Apache Parquet fil
     ``propensity`` float (n,) in (0, 1], the logging policy's probability of ``action``;
     ``action_names`` unicode (K,), must equal ``biteband_sim.actions.ACTION_NAMES`` when K = 6;
     optional ``full_loss`` float (n, K): the loss every action would have had on that item (a
-    simulator can log it; real robots cannot), with ``full_loss[i, action[i]] == loss[i]``.
+    simulator can log it; real robots cannot), with ``full_loss[i, action[i]] == loss[i]``;
+    optional ``haptic`` float (n, H): the logged attempt's post hoc haptic features
+    (``primitives.haptics.HAPTIC_FEATURES``), NaN in a row whose attempt was logged without
+    them. A file written before the haptic features has no ``haptic`` and reads as before.
 
 Parquet columns (schema metadata ``biteband_format_version = "1"``):
     ``food`` string, ``action`` int, ``loss`` double, ``propensity`` double,
     ``features`` fixed-size or variable list<double> (all rows length d),
-    optional ``full_loss`` list<double> (length K).
+    optional ``full_loss`` list<double> (length K), optional ``haptic`` list<double> (length H).
 Parquet needs ``pyarrow`` (optional; imported only when reading or writing Parquet).
 
 Losses are 0 for a success and 1 for a failure (the paper's binary loss).
@@ -55,8 +58,8 @@ class LoggedDataset:
 
     Raises:
         DatasetError: inconsistent shapes, non-finite values, an action outside [0, K), a
-            propensity outside (0, 1], a food index outside ``food_names``, or a ``full_loss``
-            row that disagrees with the logged ``loss``.
+            propensity outside (0, 1], a food index outside ``food_names``, a ``full_loss``
+            row that disagrees with the logged ``loss``, or ``haptic`` of another n or with Inf.
     """
 
     features: np.ndarray  # (n, d) float64
@@ -68,6 +71,7 @@ class LoggedDataset:
     full_loss: np.ndarray | None = None  # (n, n_actions) float64
     n_actions: int = N_ACTIONS
     source: str = field(default="memory", compare=False)
+    haptic: np.ndarray | None = None  # (n, H) float64, NaN where unknown
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -110,6 +114,7 @@ class LoggedDataset:
             if not np.array_equal(full[np.arange(n), action], loss):
                 raise DatasetError("full_loss[i, action[i]] must equal loss[i]")
             full = _readonly(full)
+        set_(self, "haptic", _checked_haptic(self.haptic, n))
         set_(self, "features", _readonly(X))
         set_(self, "food", _readonly(food.astype(np.int64)))
         set_(self, "food_names", names)
@@ -157,6 +162,7 @@ class LoggedDataset:
             None if self.full_loss is None else self.full_loss[mask],
             self.n_actions,
             self.source,
+            haptic=None if self.haptic is None else self.haptic[mask],
         )
 
     def with_features(self, features: np.ndarray) -> LoggedDataset:
@@ -171,7 +177,28 @@ class LoggedDataset:
             self.full_loss,
             self.n_actions,
             self.source,
+            haptic=self.haptic,
         )
+
+    @property
+    def has_haptic(self) -> bool:
+        """Some row carries its post hoc haptic features."""
+        return self.haptic is not None and bool(np.isfinite(self.haptic).all(axis=1).any())
+
+
+def _checked_haptic(haptic: np.ndarray | None, n: int) -> np.ndarray | None:
+    """``haptic`` as a read-only (n, H) float64 array (NaN allowed: unknown), or None."""
+    if haptic is None:
+        return None
+    try:
+        h = np.asarray(haptic, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise DatasetError(f"non-numeric haptic features: {exc}") from None
+    if h.ndim != 2 or h.shape[0] != n or h.shape[1] == 0:
+        raise DatasetError(f"haptic must have shape ({n}, H) with H >= 1, got {h.shape}")
+    if np.isinf(h).any():
+        raise DatasetError("haptic features must be finite or NaN (unknown), not Inf")
+    return _readonly(h)
 
 
 def _check_action_names(names: object, n_actions: int) -> None:
@@ -203,6 +230,8 @@ def save_dataset(dataset: LoggedDataset, path: str | Path) -> None:
         }
         if dataset.full_loss is not None:
             arrays["full_loss"] = dataset.full_loss
+        if dataset.haptic is not None:
+            arrays["haptic"] = dataset.haptic
         buffer = io.BytesIO()
         np.savez(buffer, **arrays)  # type: ignore[arg-type]
         with atomic_write(target) as handle:
@@ -222,6 +251,10 @@ def save_dataset(dataset: LoggedDataset, path: str | Path) -> None:
         if dataset.full_loss is not None:
             columns["full_loss"] = pa.FixedSizeListArray.from_arrays(
                 pa.array(dataset.full_loss.ravel(), pa.float64()), dataset.n_actions
+            )
+        if dataset.haptic is not None:
+            columns["haptic"] = pa.FixedSizeListArray.from_arrays(
+                pa.array(dataset.haptic.ravel(), pa.float64()), dataset.haptic.shape[1]
             )
         meta = {
             "biteband_format_version": str(FORMAT_VERSION),
@@ -276,6 +309,7 @@ def _load_npz(source: Path, n_actions: int) -> LoggedDataset:
         data.get("full_loss"),
         n_actions,
         str(source),
+        haptic=data.get("haptic"),
     )
 
 
@@ -305,6 +339,9 @@ def _load_parquet(source: Path, n_actions: int) -> LoggedDataset:
     full = None
     if "full_loss" in table.column_names:
         full = np.array(table.column("full_loss").to_pylist(), dtype=np.float64)
+    haptic = None
+    if "haptic" in table.column_names:
+        haptic = np.array(table.column("haptic").to_pylist(), dtype=np.float64)
     return LoggedDataset(
         features,
         food,
@@ -315,6 +352,7 @@ def _load_parquet(source: Path, n_actions: int) -> LoggedDataset:
         full,
         n_actions,
         str(source),
+        haptic=haptic,
     )
 
 

@@ -22,8 +22,9 @@ from biteband_sim.dataset.names import CROP_SIZE_PX
 
 
 def write_chunk(root: Path, chunk: ChunkId, rows: Sequence[dict[str, Any]], rgb: np.ndarray,
-                depth_mm: np.ndarray, all_actions: bool) -> None:
-    """Commit ``rows`` (one dict per column of ``columns.schema``) and their crops.
+                depth_mm: np.ndarray, all_actions: bool, haptic: bool = True) -> None:
+    """Commit ``rows`` (one dict per column of ``columns.schema``) and their crops
+    (``haptic=False``: in the format before the haptic columns, for tests of older data sets).
 
     Args:
         rgb: (n, 144, 144, 3) uint8, row i's colour crop.
@@ -50,7 +51,7 @@ def write_chunk(root: Path, chunk: ChunkId, rows: Sequence[dict[str, Any]], rgb:
     np.savez_compressed(buffer, rgb=rgb, depth_mm=depth_mm, row_id=ids)
     with atomic_write(crops_path(root, chunk)) as handle:
         handle.write(buffer.getvalue())
-    table = pa.Table.from_pylist(list(rows), schema=schema(all_actions))
+    table = pa.Table.from_pylist(list(rows), schema=schema(all_actions, haptic))
     with atomic_write(table_path(root, chunk)) as handle:
         pq.write_table(table, handle)
 

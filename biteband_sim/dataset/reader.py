@@ -4,6 +4,10 @@
 >>> ds.table                      # pandas DataFrame, one row per committed attempt
 >>> rgb, depth_mm = ds.crops([0, 5, 7])
 >>> logged = ds.to_logged(features)   # features (len(ds), d) -> bandit LoggedDataset
+>>> ds.has_haptic, ds.haptic()       # the post hoc haptic features (n, H), NaN where unknown
+
+A data set collected before the haptic columns reads as before, ``has_haptic`` False; in one
+that mixes such chunks with newer ones, the older rows read NaN in the haptic columns.
 """
 
 from __future__ import annotations
@@ -16,7 +20,7 @@ import numpy as np
 
 from biteband_sim.bandit.errors import DatasetError
 from biteband_sim.dataset.chunk_io import read_chunk_crops, read_chunk_table
-from biteband_sim.dataset.columns import BASE_COLUMNS, FULL_COLUMNS
+from biteband_sim.dataset.columns import FULL_COLUMNS, HAPTIC_COLUMNS, columns
 from biteband_sim.dataset.layout import ChunkId, committed_chunks
 from biteband_sim.dataset.manifest import Manifest, read_manifest
 from biteband_sim.dataset.names import CROP_SIZE_PX, N_ACTIONS
@@ -57,14 +61,10 @@ class AttemptDataset:
         if not root.is_dir():
             raise DatasetError(f"data set {root} does not exist or is not a directory")
         manifest = read_manifest(root)
-        expected = BASE_COLUMNS + (FULL_COLUMNS if manifest.all_actions else ())
         chunks = committed_chunks(root)
         tables, owner = [], []
         for i, chunk in enumerate(chunks):
-            t = read_chunk_table(root, chunk)
-            if tuple(t.column_names) != expected:
-                raise DatasetError(f"chunk {chunk.name}: columns {t.column_names} are not "
-                                   f"this data set's {list(expected)}")
+            t = _with_haptic_columns(read_chunk_table(root, chunk), chunk, manifest.all_actions)
             tables.append(t)
             owner.append(np.full(t.num_rows, i, dtype=np.int64))
         if tables:
@@ -85,6 +85,22 @@ class AttemptDataset:
         order = np.argsort(df["row_id"].to_numpy(), kind="stable")  # food, background, k
         df = df.iloc[order].reset_index(drop=True)
         return cls(root, manifest, df, chunk_of_row[order], chunks)
+
+    @property
+    def has_haptic(self) -> bool:
+        """Some row carries the post hoc haptic features (collected by code that logs them)."""
+        return bool(self.haptic_positions().size)
+
+    def haptic(self) -> np.ndarray:
+        """The haptic features of every row, (n, H) in ``HAPTIC_COLUMNS`` order, NaN where the
+        row's chunk predates them."""
+        if len(self) == 0:
+            return np.zeros((0, len(HAPTIC_COLUMNS)))
+        return self.table[list(HAPTIC_COLUMNS)].to_numpy(np.float64)
+
+    def haptic_positions(self) -> np.ndarray:
+        """Table positions whose haptic features are all known (finite)."""
+        return np.flatnonzero(np.isfinite(self.haptic()).all(axis=1))
 
     @property
     def chunks(self) -> tuple[ChunkId, ...]:
@@ -187,6 +203,29 @@ class AttemptDataset:
         index = {f: i for i, f in enumerate(names)}
         food = np.array([index[f] for f in t["food"]], dtype=np.int64)
         full = self.full_loss()[keep] if with_full_loss else None
+        haptic = self.haptic()[keep] if self.has_haptic else None
         return LoggedDataset(X, food, names, t["action_id"].to_numpy(np.int64),
                              t["loss"].to_numpy(np.float64), t["propensity"].to_numpy(np.float64),
-                             full, N_ACTIONS, str(self.root))
+                             full, N_ACTIONS, str(self.root), haptic=haptic)
+
+
+def _with_haptic_columns(table: Any, chunk: ChunkId, all_actions: bool) -> Any:
+    """A chunk's table with the haptic columns: as written, or NaN-filled for a chunk of the
+    format before them.
+
+    Raises:
+        DatasetError: columns that are neither format's.
+    """
+    import pyarrow as pa
+
+    names = tuple(table.column_names)
+    if names == columns(all_actions, haptic=True):
+        return table
+    if names != columns(all_actions, haptic=False):
+        raise DatasetError(f"chunk {chunk.name}: columns {list(names)} are not this data set's "
+                           f"{list(columns(all_actions, haptic=True))}")
+    nan = pa.array(np.full(table.num_rows, np.nan), pa.float64())
+    at = len(names) - (len(FULL_COLUMNS) if all_actions else 0)  # before the --all-actions ones
+    for offset, name in enumerate(HAPTIC_COLUMNS):
+        table = table.add_column(at + offset, name, nan)
+    return table

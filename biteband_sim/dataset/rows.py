@@ -8,6 +8,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from biteband_sim.dataset.columns import HAPTIC_COLUMNS
 from biteband_sim.dataset.names import DEPTH_MM_PER_M, MAX_DEPTH_MM, N_ACTIONS
 from biteband_sim.dataset.units import LOGGING_PROPENSITY, WorkUnit
 from biteband_sim.perception.context import PerceivedContext
@@ -28,6 +29,8 @@ class RecordLike(Protocol):
     peak_force_n: float
     food_mass_kg: float
     sim_time_s: float
+    # haptic: tuple[float, ...], the post hoc haptic features; read with getattr (a record
+    # without it, or an empty one, gives NaN columns)
 
 
 def loss_of(outcome: Outcome) -> float:
@@ -49,6 +52,22 @@ def depth_to_mm(depth_m: np.ndarray) -> np.ndarray:
     return np.clip(mm, 0, MAX_DEPTH_MM).astype(np.uint16)
 
 
+def haptic_values(record: object) -> dict[str, float]:
+    """The haptic columns of ``record`` (``AttemptRecord.haptic``); NaN for a record without
+    them (code before the haptic features, a fabricated record).
+
+    Raises:
+        ValueError: a haptic vector of another length than ``HAPTIC_COLUMNS``.
+    """
+    values = tuple(getattr(record, "haptic", ()) or ())
+    if not values:
+        return {name: math.nan for name in HAPTIC_COLUMNS}
+    if len(values) != len(HAPTIC_COLUMNS):
+        raise ValueError(f"a record's haptic vector must have {len(HAPTIC_COLUMNS)} values, "
+                         f"got {len(values)}")
+    return {name: float(v) for name, v in zip(HAPTIC_COLUMNS, values)}
+
+
 def make_row(unit: WorkUnit, ctx: PerceivedContext, record: RecordLike, wall_time_s: float,
              config_hash: str, full: Sequence[RecordLike] | None = None) -> dict[str, Any]:
     """The row of ``columns.schema`` for one unit; ``full``: the six records, by action id,
@@ -67,6 +86,7 @@ def make_row(unit: WorkUnit, ctx: PerceivedContext, record: RecordLike, wall_tim
         "centre_m": [float(v) for v in np.asarray(ctx.centre_m).reshape(3)],
         "top_z_m": float(ctx.top_z_m), "yaw_rad": float(ctx.yaw_rad),
         "wall_time_s": float(wall_time_s), "config_hash": config_hash,
+        **haptic_values(record),
     }
     if full is not None:
         if len(full) != N_ACTIONS or any(r.action_id != a for a, r in enumerate(full)):

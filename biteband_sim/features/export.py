@@ -7,6 +7,8 @@ column-major so that each unit's values lie together (ReLU units that are zero o
 and units that are dead everywhere, become long zero runs), and deflate-compressed
 (``np.savez_compressed``). Two extra keys say where the features came from:
 ``featurizer_checkpoint`` (file name) and ``featurizer_sha256``; the loader ignores them.
+An attempt data set with the haptic columns also gives ``haptic`` (float32, (n, H)): the post
+hoc haptic features the ``posthoc`` learner's haptic model is trained on.
 
 A size cap (``max_bytes``; the CLI's ``--max-mb``, default 20 MB) is kept by rounding the
 float16 mantissa (10 bits) to fewer bits, round-to-nearest, only when the full-precision file
@@ -92,6 +94,8 @@ def save_compact(dataset: LoggedDataset, path: str | Path, extra: dict[str, str]
     }
     if dataset.full_loss is not None:
         arrays["full_loss"] = dataset.full_loss
+    if dataset.haptic is not None:  # the post hoc haptic features, for the posthoc learner
+        arrays["haptic"] = dataset.haptic.astype(np.float32)
     for key, value in (extra or {}).items():
         arrays[key] = np.array(value, dtype=np.str_)
     for bits in _MANTISSA_STEPS:
