@@ -23,12 +23,15 @@ from biteband_sim.bandit.environment import BiteEnvironment, make_environment, p
 from biteband_sim.bandit.epsilon_greedy import EpsilonGreedy, EpsilonGreedyConfig, Greedy
 from biteband_sim.bandit.errors import DatasetError, InvalidInput, PolicyFileError
 from biteband_sim.bandit.features import project_features
+from biteband_sim.bandit.haptic_model import (HapticModel, HapticModelConfig, fit_haptic_model,
+                                              food_action_losses)
 from biteband_sim.bandit.lints import LinTS, LinTSConfig
 from biteband_sim.bandit.linucb import LinUCB, LinUCBConfig
 from biteband_sim.bandit.logged_bites import LoggedDataset, load_dataset, save_dataset
 from biteband_sim.bandit.oracle import OracleConfig, RegressionOracle
 from biteband_sim.bandit.persistence import load, load_policy, save, save_policy
 from biteband_sim.bandit.policy import REGISTRY, Policy
+from biteband_sim.bandit.posthoc import PostHocConfig, PostHocLinUCB
 from biteband_sim.bandit.ridge import IncrementalRidge
 from biteband_sim.bandit.run import RunResult, run_policy
 from biteband_sim.bandit.squarecb import SquareCB, SquareCBConfig
@@ -44,6 +47,8 @@ __all__ = [
     "EpsilonGreedy",
     "EpsilonGreedyConfig",
     "Greedy",
+    "HapticModel",
+    "HapticModelConfig",
     "IncrementalRidge",
     "InvalidInput",
     "LinTS",
@@ -55,6 +60,8 @@ __all__ = [
     "PiStar",
     "Policy",
     "PolicyFileError",
+    "PostHocConfig",
+    "PostHocLinUCB",
     "RegressionOracle",
     "RunResult",
     "SquareCB",
@@ -64,7 +71,9 @@ __all__ = [
     "UniformRandom",
     "action_means",
     "dr_losses",
+    "fit_haptic_model",
     "fit_pi_star",
+    "food_action_losses",
     "herding_imputation",
     "herding_losses",
     "load",

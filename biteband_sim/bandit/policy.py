@@ -20,9 +20,12 @@ Contract shared by every policy:
   drawn action; it uses no randomness and changes nothing. ``explore``'s ``probs[action]``
   (1 for greedy and LinUCB) stays the weight ``learn`` is given, as the paper's algorithms
   define it.
-* ``learn(phi, action, cost, prob)`` feeds the oracle; ``prob = probs[action]`` is the
-  propensity of the drawn action (used as ``1 / prob`` importance weight by the paper's
+* ``learn(phi, action, cost, prob, posthoc=None)`` feeds the oracle; ``prob = probs[action]``
+  is the propensity of the drawn action (used as ``1 / prob`` importance weight by the paper's
   policies, checked but unused by those whose reference fits the oracle unweighted).
+  ``posthoc`` is the attempt's post hoc context (its haptic features), known only after the
+  action: a policy that learns from it (``posthoc.PostHocLinUCB``) uses it, every other one
+  ignores it.
 * Bad input raises ``ValueError`` (``InvalidInput``) naming the argument and its valid range,
   before anything changes: the policy's state, generator included, is exactly as it was.
 """
@@ -171,7 +174,8 @@ class Policy(abc.ABC):
         action = int(np.searchsorted(cdf, u, side="right"))
         return min(action, self.n_actions - 1), probs
 
-    def learn(self, phi: np.ndarray, action: int, cost: float, prob: float) -> None:
+    def learn(self, phi: np.ndarray, action: int, cost: float, prob: float,
+              posthoc: np.ndarray | None = None) -> None:
         """Feed back the observed ``cost`` of ``action`` taken with probability ``prob``.
 
         Args:
@@ -179,6 +183,8 @@ class Policy(abc.ABC):
             action: in ``[0, n_actions)``.
             cost: finite loss (0 success, 1 failure; DR costs may be any real).
             prob: propensity in ``(0, 1]``, ``probs[action]`` from ``explore``/``choose``.
+            posthoc: the attempt's post hoc context (H,), or None; ignored here (a policy
+                that learns from it overrides ``learn``).
 
         Raises:
             InvalidInput: any argument outside its range; nothing changes then.

@@ -5,7 +5,7 @@ Format ``biteband-bandit-policy`` version 1, a NumPy ``.npz`` archive (no pickle
 
 * ``header``: UTF-8 JSON bytes (uint8 array) with ``format``, ``version``, ``kind`` (a key of
   ``policy.REGISTRY``: ``greedy``, ``epsilon_greedy``, ``linucb``, ``uniform``, ``lints``,
-  ``squarecb``), ``config`` (the frozen config's fields), ``rounds`` (learn calls so far) and
+  ``squarecb``, ``posthoc_linucb``), ``config`` (the frozen config's fields), ``rounds`` (learn calls so far) and
   ``rng`` (the generator's ``bit_generator.state``, ints kept exact by JSON).
 * per action ``a``, arrays ``a{a}.counters`` (int64: updates, updates since the last
   refactorisation, 1 if in dual form, dual sample count) and ``a{a}.last_drift``, then either the

@@ -68,3 +68,22 @@ def test_loader_rejects_unknown_suffix_and_version(tmp_path, small_log):
         load_dataset(path)
     with pytest.raises(DatasetError, match="does not exist"):
         load_dataset(tmp_path / "nope.npz")
+
+
+@pytest.mark.parametrize("suffix", [".npz", ".parquet"])
+def test_haptic_features_round_trip_and_an_older_file_has_none(tmp_path, suffix):
+    n = 5
+    haptic = np.arange(n * 3, dtype=np.float64).reshape(n, 3)
+    haptic[1] = np.nan  # a row logged before the haptic features
+    data = LoggedDataset(np.ones((n, 2)), np.zeros(n, dtype=np.int64), ("apple",),
+                         np.arange(n) % 6, np.zeros(n), np.full(n, 1 / 6), haptic=haptic)
+    save_dataset(data, tmp_path / f"h{suffix}")
+    back = load_dataset(tmp_path / f"h{suffix}")
+    np.testing.assert_array_equal(back.haptic, haptic)
+    assert back.has_haptic and back.subset(np.arange(n) != 1).haptic.shape == (n - 1, 3)
+    save_dataset(data.with_features(np.zeros((n, 1))), tmp_path / f"f{suffix}")
+    assert load_dataset(tmp_path / f"f{suffix}").haptic is not None
+    old = LoggedDataset(data.features, data.food, data.food_names, data.action, data.loss,
+                        data.propensity)
+    save_dataset(old, tmp_path / f"old{suffix}")
+    assert load_dataset(tmp_path / f"old{suffix}").haptic is None and not old.has_haptic
