@@ -23,7 +23,8 @@ from biteband_sim.online import defaults
 def _common(p: argparse.ArgumentParser, default_out: str) -> None:
     p.add_argument("--learners", default=",".join(defaults.LEARNERS),
                    help=f"comma-separated learners (default all six): {', '.join(defaults.LEARNERS)}, "
-                        "or linucb_a<alpha> (LinUCB at that alpha)")
+                        "linucb_a<alpha> (LinUCB at that alpha), or posthoc (LinUCB learning from "
+                        "the post hoc haptic features; needs a logged data set that has them)")
     p.add_argument("--seeds", type=int, default=defaults.DEFAULT_SEEDS,
                    help="trials per learner (default %(default)s; the reported study uses >= 30)")
     add_seed(p, "experiment seed")
@@ -58,6 +59,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:  # type: ignore[ty
     _common(p1, defaults.DEFAULT_OUT["exp1"])
     p1.add_argument("--cycles", type=int, default=defaults.EXP1_CYCLES,
                     help="cycles of apple, banana, grape (default %(default)s: 60 attempts)")
+    p1.add_argument("--logged", default=None,
+                    help="logged data set (.npz) with haptic features: trains the posthoc "
+                         "learner's haptic model on its foods outside the schedule (theta "
+                         "still starts at 0)")
     p1.set_defaults(func=_run_exp1, checkpoint_default=defaults.EXP1_CHECKPOINT)
 
     p2 = subparsers.add_parser(
@@ -148,7 +153,7 @@ def _run_exp1(args: argparse.Namespace) -> int:
 
         config = exp1_config(cycles=args.cycles, learners=csv_list(args.learners), seeds=args.seeds,
                              seed=args.seed, checkpoint=args.checkpoint or defaults.EXP1_CHECKPOINT,
-                             best_sets=args.best_sets, params=_params(args))
+                             best_sets=args.best_sets, params=_params(args), logged=args.logged)
         return config, args.out
 
     return _run_online(args, build)

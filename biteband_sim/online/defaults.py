@@ -59,6 +59,10 @@ PAPER_16: tuple[str, ...] = (
 
 # -- learners and their hyper-parameters ---------------------------------------------------
 LEARNERS: tuple[str, ...] = ("greedy", "epsilon_greedy", "linucb", "lints", "squarecb", "uniform")
+# Learners run only when named (--learners): "posthoc" is LinUCB plus post hoc haptic
+# pseudo-observations (bandit.posthoc), and needs a logged data set with haptic features.
+POSTHOC = "posthoc"
+OPT_IN_LEARNERS: tuple[str, ...] = (POSTHOC,)
 # The paper's choices (Sec. IV-A, Fig. 5), the same values as biteband_sim.bandit.tuning.PAPER_*
 # (a test keeps them equal; not imported here, so the CLI parser stays free of scipy).
 LAMBDA = 100.0

@@ -21,6 +21,7 @@ from typing import Any
 import biteband_sim
 from biteband_sim.online.best_sets import BestSetTable, load_best_sets
 from biteband_sim.online.config import ExperimentConfig, canonical_key, file_sha256
+from biteband_sim.online.defaults import POSTHOC
 from biteband_sim.online.errors import ExperimentInputError
 from biteband_sim.online.run_folder import (FORMAT_NAME, FORMAT_VERSION, check_run_folder,
                                            remove_debris, write_json)
@@ -58,6 +59,12 @@ def check_inputs(config: ExperimentConfig) -> tuple[BestSetTable, dict[str, Any]
         if not Path(config.logged).is_file():
             raise ExperimentInputError(f"logged data set {config.logged} does not exist (export it "
                                        "with biteband export-features, or pass --logged PATH)")
+        inputs["logged"] = {"path": config.logged, "sha256": file_sha256(config.logged)}
+    if POSTHOC in config.learners:
+        from biteband_sim.online.haptic import haptic_model
+
+        haptic_model(config)  # refuses a data set without haptic features, in one line
+        assert config.logged is not None
         inputs["logged"] = {"path": config.logged, "sha256": file_sha256(config.logged)}
     best = load_best_sets(config.best_sets)
     best.require(config.foods)

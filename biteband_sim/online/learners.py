@@ -1,5 +1,7 @@
 """The learners of the experiments, built by name with the recorded hyper-parameters: the six
-kinds and LinUCB's alpha sweep (``linucb_a<alpha>``, see ``learner_names``)."""
+kinds, LinUCB's alpha sweep (``linucb_a<alpha>``, see ``learner_names``) and the opt-in
+``posthoc`` (``bandit.PostHocLinUCB`` at LinUCB's alpha, with its haptic model and the default
+``bandit.posthoc.DEFAULT_POSTHOC_WEIGHT``)."""
 
 from __future__ import annotations
 
@@ -9,15 +11,17 @@ from typing import Any
 import numpy as np
 
 from biteband_sim.actions import N_ACTIONS
-from biteband_sim.bandit import EpsilonGreedy, Greedy, LinTS, LinUCB, Policy, SquareCB, UniformRandom
+from biteband_sim.bandit import (EpsilonGreedy, Greedy, HapticModel, LinTS, LinUCB, Policy,
+                                 PostHocLinUCB, SquareCB, UniformRandom)
 from biteband_sim.errors import ConfigError, InvalidChoice
 from biteband_sim.online import defaults
-from biteband_sim.online.defaults import LEARNERS
+from biteband_sim.online.defaults import LEARNERS, OPT_IN_LEARNERS, POSTHOC
 from biteband_sim.online.learner_names import SWEEP_PATTERN, canonical_learner, sweep_alpha
 
 LABELS: dict[str, str] = {
     "greedy": "greedy", "epsilon_greedy": "epsilon-greedy", "linucb": "LinUCB",
     "lints": "LinTS", "squarecb": "SquareCB", "uniform": "uniform random",
+    POSTHOC: "post hoc LinUCB",
 }
 
 
@@ -53,7 +57,8 @@ class LearnerParams:
 
 def check_learners(names: tuple[str, ...] | list[str]) -> tuple[str, ...]:
     """Validate learner names; returns them in the canonical order (the kinds in ``LEARNERS``
-    order, then the sweep members by alpha), spelled canonically, without repeats.
+    order, then ``posthoc``, then the sweep members by alpha), spelled canonically, without
+    repeats.
 
     Raises:
         InvalidChoice: an unknown name (the message lists the valid ones).
@@ -61,9 +66,11 @@ def check_learners(names: tuple[str, ...] | list[str]) -> tuple[str, ...]:
     """
     given = {canonical_learner(n) for n in names}
     if not given:
-        raise ConfigError(f"give at least one learner; valid: {', '.join((*LEARNERS, SWEEP_PATTERN))}")
-    sweep = sorted((n for n in given if n not in LEARNERS), key=lambda n: sweep_alpha(n) or 0.0)
-    return tuple(n for n in LEARNERS if n in given) + tuple(sweep)
+        raise ConfigError(f"give at least one learner; valid: "
+                          f"{', '.join((*LEARNERS, *OPT_IN_LEARNERS, SWEEP_PATTERN))}")
+    named = (*LEARNERS, *OPT_IN_LEARNERS)
+    sweep = sorted((n for n in given if n not in named), key=lambda n: sweep_alpha(n) or 0.0)
+    return tuple(n for n in named if n in given) + tuple(sweep)
 
 
 def linucb_alpha(name: str, params: LearnerParams) -> float | None:
@@ -74,9 +81,20 @@ def linucb_alpha(name: str, params: LearnerParams) -> float | None:
     return params.alpha if name == "linucb" else None
 
 
-def make_policy(name: str, dim: int, params: LearnerParams, rng: np.random.Generator) -> Policy:
-    """A fresh policy (theta = 0) called ``name`` over ``dim`` features, drawing from ``rng``."""
+def make_policy(name: str, dim: int, params: LearnerParams, rng: np.random.Generator,
+                haptic_model: HapticModel | None = None) -> Policy:
+    """A fresh policy (theta = 0) called ``name`` over ``dim`` features, drawing from ``rng``;
+    ``haptic_model``: the ``posthoc`` learner's (required for it, unused by the others).
+
+    Raises:
+        InvalidChoice: an unknown name. ConfigError: ``posthoc`` without a haptic model.
+    """
     common = {"n_actions": N_ACTIONS, "dim": int(dim), "lam": params.lam, "seed": rng}
+    if name == POSTHOC:
+        if haptic_model is None:
+            raise ConfigError("the posthoc learner needs a haptic model (trained on a logged "
+                              "data set with haptic features)")
+        return PostHocLinUCB(**common, alpha=params.alpha, haptic_model=haptic_model)
     if sweep_alpha(name) is not None:
         return LinUCB(**common, alpha=sweep_alpha(name))
     if name == "greedy":
@@ -92,7 +110,7 @@ def make_policy(name: str, dim: int, params: LearnerParams, rng: np.random.Gener
                         gamma_exponent=params.squarecb_gamma_exponent)
     if name == "uniform":
         return UniformRandom(**common)
-    raise InvalidChoice("learner", name, (*LEARNERS, SWEEP_PATTERN))
+    raise InvalidChoice("learner", name, (*LEARNERS, *OPT_IN_LEARNERS, SWEEP_PATTERN))
 
 
 def learner_estimates(policy: Policy, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
@@ -101,5 +119,5 @@ def learner_estimates(policy: Policy, phi: np.ndarray) -> tuple[np.ndarray, np.n
     x = np.asarray(phi, dtype=np.float64)
     estimates = np.asarray(policy.oracle.predict(x), dtype=np.float64)
     bounds = np.asarray(policy.lower_bounds(x), dtype=np.float64) \
-        if isinstance(policy, LinUCB) else None
+        if isinstance(policy, LinUCB) else None  # PostHocLinUCB is one
     return estimates, bounds

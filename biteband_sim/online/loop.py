@@ -9,6 +9,10 @@ it was drawn, a tie broken at random included (``Policy.propensities``). A disca
 tines touched the item, or no item detected) is logged but neither counted nor learned from,
 and the same schedule step is tried again. The schedule counts counted attempts only; at most
 ``max_tries`` tries are made, and a trial that hits that cap ends early with the reason logged.
+
+The attempt's post hoc haptic features (``AttemptRecord.haptic``) go to the policy's update
+(``learn(..., posthoc=...)``: the ``posthoc`` learner uses them, the others ignore them) and
+into the row (``haptic``).
 """
 
 from __future__ import annotations
@@ -67,6 +71,7 @@ class AttemptRow:
     cost_lower_bounds: tuple[float, ...] | None  # LinUCB only
     world_seed: int
     wall_time_s: float
+    haptic: tuple[float, ...] = ()  # the attempt's post hoc haptic features (empty: none)
 
     def to_row(self) -> dict[str, Any]:
         """The row as ``attempts.parquet`` stores it (the outcome as its string)."""
@@ -144,10 +149,12 @@ def _one_try(policy: Policy, featurize: Featurize, worlds: FoodWorlds, food: str
                                (estimates, bounds, probs))
     outcome = Outcome(record.outcome)
     is_counted = outcome is not Outcome.DISCARDED
+    haptic = tuple(float(v) for v in getattr(record, "haptic", ()) or ())
     loss = None
     if is_counted:
         loss = SUCCESS_LOSS if outcome is Outcome.SUCCESS else FAILURE_LOSS
-        policy.learn(phi, action, loss, float(probs[action]))
+        policy.learn(phi, action, loss, float(probs[action]),
+                     posthoc=np.array(haptic) if haptic else None)
     replaced = worlds.after_attempt(food, record)
     return AttemptRow(
         step=step, counted_step=counted if is_counted else -1, counted=is_counted,
@@ -157,7 +164,8 @@ def _one_try(policy: Policy, featurize: Featurize, worlds: FoodWorlds, food: str
         features_checksum=digest(phi),
         cost_estimates=tuple(float(e) for e in estimates),
         cost_lower_bounds=None if bounds is None else tuple(float(b) for b in bounds),
-        world_seed=int(sim.seed), wall_time_s=round(time.perf_counter() - wall0, 4))
+        world_seed=int(sim.seed), wall_time_s=round(time.perf_counter() - wall0, 4),
+        haptic=haptic)
 
 
 def _recorded_attempt(sim: Any, action: int, ctx: Any, recorder: RecorderHook | None,

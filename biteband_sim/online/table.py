@@ -6,7 +6,9 @@ counted_step (-1 for a discarded try), counted, food, item, action, action_name,
 probability with which the action was drawn, a random tie-break included: 1/k for greedy or
 LinUCB choosing among k tied actions), loss (null when discarded), outcome, reason,
 tines_touched, replaced, features_checksum, cost_estimates (list of K), cost_lower_bounds
-(list of K, LinUCB only), world_seed, wall_time_s. Rows are sorted by (learner order, seed, step), so the file does not
+(list of K, LinUCB only), world_seed, wall_time_s, haptic (list of H: the attempt's post hoc
+haptic features, ``primitives.haptics.HAPTIC_FEATURES`` order and units; a run folder written
+before them has no such column). Rows are sorted by (learner order, seed, step), so the file does not
 depend on the number of workers; only ``wall_time_s`` differs between identical runs.
 """
 
@@ -22,6 +24,7 @@ COLUMNS: tuple[str, ...] = (
     "learner", "seed", "step", "counted_step", "counted", "food", "item", "action",
     "action_name", "probs", "propensity", "loss", "outcome", "reason", "tines_touched", "replaced",
     "features_checksum", "cost_estimates", "cost_lower_bounds", "world_seed", "wall_time_s",
+    "haptic",
 )
 WALL_TIME_COLUMNS: tuple[str, ...] = ("wall_time_s",)
 
@@ -37,7 +40,7 @@ def _schema():  # type: ignore[no-untyped-def]
         ("reason", pa.string()), ("tines_touched", pa.int8()), ("replaced", pa.string()),
         ("features_checksum", pa.string()), ("cost_estimates", pa.list_(pa.float64())),
         ("cost_lower_bounds", pa.list_(pa.float64())), ("world_seed", pa.int64()),
-        ("wall_time_s", pa.float64()),
+        ("wall_time_s", pa.float64()), ("haptic", pa.list_(pa.float64())),
     ])
 
 
@@ -46,7 +49,7 @@ def write_attempts(rows: list[dict[str, Any]], path: Path) -> None:
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    columns = {c: [r[c] for r in rows] for c in COLUMNS}
+    columns = {c: [r.get(c, ()) if c == "haptic" else r[c] for r in rows] for c in COLUMNS}
     table = pa.table(columns, schema=_schema())
     buffer = io.BytesIO()
     pq.write_table(table, buffer)

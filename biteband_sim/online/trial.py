@@ -1,7 +1,9 @@
 """One trial (one learner, one seed index) as a pure function, for the worker pool.
 
 ``run_trial(TrialJob)`` builds the learner from its seed, pretrains it if the experiment says
-so (``pretrain``: the learner's own bandit warm start, or the shared full-feedback fit), builds the trial's per-food worlds and runs the online loop. The featurizer and the
+so (``pretrain``: the learner's own bandit warm start, or the shared full-feedback fit; the
+``posthoc`` learner starts from LinUCB's and gets its haptic model, ``online.haptic``), builds
+the trial's per-food worlds and runs the online loop. The featurizer and the
 pretrained oracle are loaded once per process. Results depend only on the job, never on the
 process or the number of workers.
 """
@@ -13,6 +15,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from biteband_sim.online.config import ExperimentConfig
+from biteband_sim.online.defaults import POSTHOC
+from biteband_sim.online.learner_names import pretrain_learner
 from biteband_sim.online.learners import make_policy
 from biteband_sim.online.seeding import policy_generator
 
@@ -53,6 +57,15 @@ def load_featurizer(path: str) -> Any:
     return _FEATURIZERS[path]
 
 
+def _haptic_model(config: ExperimentConfig, learner: str) -> Any:
+    """The ``posthoc`` learner's haptic model; None for the others."""
+    if learner != POSTHOC:
+        return None
+    from biteband_sim.online.haptic import haptic_model
+
+    return haptic_model(config)
+
+
 def run_trial(job: TrialJob) -> TrialResult:
     """Run one trial; raises what the loop raises (typed ``BitebandError`` on bad input)."""
     from biteband_sim.online.loop import run_online
@@ -62,13 +75,15 @@ def run_trial(job: TrialJob) -> TrialResult:
     cfg = job.config
     featurizer = load_featurizer(cfg.checkpoint)
     policy = make_policy(job.learner, featurizer.dim, cfg.params,
-                         policy_generator(cfg.seed, job.learner, job.seed_index))
+                         policy_generator(cfg.seed, job.learner, job.seed_index),
+                         _haptic_model(cfg, job.learner))
     fit = None
     if cfg.pretrain_foods:
         from biteband_sim.online.pretrain import install_oracle, pretrain
 
         fit = pretrain(cfg.logged, cfg.pretrain_foods, cfg.pretrain_rows, cfg.seed, featurizer.dim,
-                       job.learner, cfg.params, cfg.warm_start, cfg.pretrain_rounds)
+                       pretrain_learner(job.learner), cfg.params, cfg.warm_start,
+                       cfg.pretrain_rounds)
         install_oracle(policy, fit.oracle)
     worlds = FoodWorlds(cfg.seed, job.seed_index, cfg.stuck_discards, background=cfg.background)
     hook = None

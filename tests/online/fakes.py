@@ -15,6 +15,7 @@ class FakeRecord:
     reason: str
     tines_touched: int
     item_replaced: bool
+    haptic: tuple[float, ...] = ()
 
 
 @dataclass
@@ -27,8 +28,10 @@ class FakeSim:
     """Outcome of a try = ``script[food][n]`` ('s' success, 'f' failure, 'd' discarded); a
     success replaces the item at the next observation, as the real simulator does."""
 
-    def __init__(self, food: str, seed: int, script: dict[str, str]) -> None:
+    def __init__(self, food: str, seed: int, script: dict[str, str],
+                 haptic: tuple[float, ...] = ()) -> None:
         self.food, self.seed, self.script = food, seed, script
+        self.haptic = haptic  # every record's post hoc haptic features
         self.tries = 0
         self.item = 0
         self._pending = False
@@ -48,7 +51,8 @@ class FakeSim:
         outcome = {"s": Outcome.SUCCESS, "f": Outcome.FAILURE, "d": Outcome.DISCARDED}[code]
         if outcome is Outcome.SUCCESS:
             self._pending = True
-        return FakeRecord(outcome, outcome.value, 0 if code == "d" else 4, outcome is Outcome.SUCCESS)
+        return FakeRecord(outcome, outcome.value, 0 if code == "d" else 4,
+                          outcome is Outcome.SUCCESS, self.haptic)
 
     def close(self) -> None:
         self.closed = True
