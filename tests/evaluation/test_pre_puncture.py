@@ -6,12 +6,16 @@ from biteband_sim.actions import parse_action
 from biteband_sim.evaluation.pre_puncture import (
     SLIDING_USE, PrePuncture, PrePunctureProbe, probe_trial, summarize)
 from biteband_sim.evaluation.trials import TrialSpec, run_trial
+from biteband_sim.physics import hot_loop
 from biteband_sim.primitives.types import Outcome
 from biteband_sim.runner.simulator import Simulator
 
 
 @pytest.mark.slow
-def test_the_probe_only_reads_the_attempt_stays_the_same():
+def test_the_probe_only_reads_the_attempt_stays_the_same(monkeypatch):
+    # The probe watches every physics step, so its attempt runs the Python reference of the
+    # per-step loop; the plain attempt is run on it too (the compiled loop rounds differently).
+    monkeypatch.setenv(hot_loop.ENV_VAR, "python")
     spec = TrialSpec("cantaloupe", parse_action("TA-0").action_id, 1, 0)
     plain = run_trial(spec)
     sim = Simulator(spec.food, spec.seed)
