@@ -63,9 +63,9 @@ def map_trials(fn: Callable[[T], R], items: Sequence[T], workers: int, desc: str
 
     ``fn`` must be a module-level function (it is pickled). The progress bar goes to stderr and
     counts ``unit``s (one per item). ``on_result(i, result)``, if given, is called in this
-    process as each result arrives, in input order (e.g. to save finished work). Locally, items
-    go to the workers ``chunksize`` at a time (default: a few per worker's share, for short
-    items); a chunk's results arrive together. On a local Ray instance ``workers`` is its
+    process as each result arrives, in input order (e.g. to save finished work). Items go to the
+    workers (or into Ray tasks) ``chunksize`` at a time (default: a few per worker's share, for
+    short items); a chunk's results arrive together. On a local Ray instance ``workers`` is its
     number of CPUs; a cluster runs as many tasks at once as it has CPUs.
     """
     if workers < 1:
@@ -89,20 +89,22 @@ def map_trials(fn: Callable[[T], R], items: Sequence[T], workers: int, desc: str
 def _results(fn: Callable[[T], R], items: Sequence[T], workers: int, chunksize: int | None,
              backend: Backend) -> Iterator[R]:
     """The results of ``fn`` over ``items`` in input order, from the chosen backend."""
+    chunk = chunksize or max(1, min(16, len(items) // (workers * 8) or 1))
     if backend.kind == "ray":
-        yield from _ray_results(fn, items, workers, backend.address)
+        yield from _ray_results(fn, items, workers, backend.address, chunk)
     elif workers == 1:
         yield from (fn(x) for x in items)
     else:
-        chunk = chunksize or max(1, min(16, len(items) // (workers * 8) or 1))
         ctx = mp.get_context("spawn")  # no inherited MuJoCo/GL state; same on every platform
         with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
             yield from pool.map(fn, items, chunksize=chunk)
 
 
 def _ray_results(fn: Callable[[T], R], items: Sequence[T], workers: int,
-                 address: str | None) -> Iterator[R]:
-    """Every item as one Ray task, all submitted at once, results taken in input order."""
+                 address: str | None, chunk: int) -> Iterator[R]:
+    """The items in Ray tasks of ``chunk`` items each (as the local pool hands them out: a
+    task costs Ray a few milliseconds of its own), all submitted at once, results taken in
+    input order. A task whose worker died is retried whole."""
     ray = _import_ray()
     started = not ray.is_initialized()
     if started:
@@ -112,18 +114,18 @@ def _ray_results(fn: Callable[[T], R], items: Sequence[T], workers: int,
         ray.init(address=address, **options)
     try:
         task = ray.remote(max_retries=RAY_MAX_RETRIES)(_apply)
-        refs = [task.remote(fn, x) for x in items]
+        refs = [task.remote(fn, items[i:i + chunk]) for i in range(0, len(items), chunk)]
         for ref in refs:
-            yield ray.get(ref)
+            yield from ray.get(ref)
     finally:
         if started:
             ray.shutdown()
 
 
-def _apply(fn: Callable[[T], R], item: T) -> R:
-    """One Ray task: ``fn(item)`` (a plain function, so any picklable ``fn`` works, builtins
-    included)."""
-    return fn(item)
+def _apply(fn: Callable[[T], R], chunk: Sequence[T]) -> list[R]:
+    """One Ray task: ``fn`` over a chunk of items (a plain function, so any picklable ``fn``
+    works, builtins included)."""
+    return [fn(item) for item in chunk]
 
 
 def _import_ray() -> Any:
