@@ -1,6 +1,7 @@
 """The featurizer generalization study (paper Figs. 2 and 3), headless.
 
     MUJOCO_GL=egl python experiments/generalization.py --data DIR --out runs/generalization
+        [--workers N] [--backend {local,ray}] [--ray-address ADDR]
 
 Trains one network on every food, one without each study food, and networks without all study
 foods on growing numbers of other foods and of attempts; writes generalization.json / .md and
@@ -13,6 +14,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from biteband_sim.cli_support import add_workers, backend_of
 from biteband_sim.errors import BitebandError
 from biteband_sim.seed import seed_arg
 
@@ -31,6 +33,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--dim", type=int, default=256, help="feature dimension of the study networks")
     p.add_argument("--epochs", type=int, default=3)
     p.add_argument("--seed", type=seed_arg, default=0)
+    add_workers(p)  # each training one task: --workers N, --backend ray, --ray-address
     args = p.parse_args(argv)
     try:
         from biteband_sim.dataset import AttemptDataset
@@ -47,7 +50,8 @@ def main(argv: list[str] | None = None) -> int:
         config = StudyConfig(train=TrainConfig(dim=args.dim, epochs=args.epochs, seed=args.seed),
                              seed=args.seed, **kw)
         dataset = AttemptDataset.open(args.data)
-        result = run_study(dataset, config, log=lambda m: print(m, file=sys.stderr, flush=True))
+        result = run_study(dataset, config, log=lambda m: print(m, file=sys.stderr, flush=True),
+                           workers=args.workers, backend=backend_of(args))
         for path in write_outputs(result, Path(args.out)):
             print(path)
         print((Path(args.out) / "generalization.md").read_text())

@@ -32,6 +32,7 @@ from biteband_sim.atomic import atomic_write
 from biteband_sim.errors import ConfigError, InvalidChoice
 from biteband_sim.features.train import TrainConfig, train_featurizer
 from biteband_sim.foods import FOOD_NAMES
+from biteband_sim.worker_pool import LOCAL, Backend, map_trials
 
 # The paper's Fig. 2 foods that exist here, plus the Experiment 1/2 foods.
 DEFAULT_STUDY_FOODS = ("apple", "banana", "carrot", "grape", "kiwi", "strawberry")
@@ -92,29 +93,83 @@ def _run(source: _CachedCrops, config: TrainConfig, label: str) -> dict[str, Any
             "excluded": report["excluded"]["per_food"]}
 
 
-def run_study(dataset: Any, config: StudyConfig, log: Any = print) -> dict[str, Any]:
-    """Run every training of the study; return the table as a JSON-able dict."""
+@dataclass(frozen=True)
+class _Training:
+    """One training of the study: its label, the foods it leaves out, its attempt cap."""
+
+    label: str
+    exclude: tuple[str, ...]
+    max_train: int | None = None
+    n_foods: int | None = None  # Fig. 3 by foods: how many other foods it trains on
+
+
+def _plan(config: StudyConfig, present: list[str], others: list[str],
+          order: list[str]) -> list[_Training]:
+    """Every training, in the study's order: Fig. 2 (every food in, then each study food left
+    out), then Fig. 3 (the study foods all left out; more other foods, or more attempts)."""
+    plan = [_Training("all_foods", ())]
+    plan += [_Training(f"without_{food}", (food,)) for food in config.study_foods]
+    for k in config.food_counts:
+        if k <= len(others):
+            keep = set(order[:k])
+            plan.append(_Training(f"{k}_other_foods", tuple(f for f in present if f not in keep),
+                                  n_foods=k))
+    plan += [_Training(f"{n}_attempts", tuple(config.study_foods), max_train=n)
+             for n in config.attempt_counts]
+    return plan
+
+
+# Each process reads a data set's crops once (the driver's copy is put here before it maps).
+_SOURCES: dict[str, _CachedCrops] = {}
+
+
+def _train_task(item: tuple[str, TrainConfig, str]) -> dict[str, Any]:
+    """One training, as a worker task: (data set directory, its training config, label)."""
+    root, train_config, label = item
+    if root not in _SOURCES:
+        from biteband_sim.dataset.reader import AttemptDataset
+
+        _SOURCES.clear()
+        _SOURCES[root] = _CachedCrops(AttemptDataset.open(root))
+    return _run(_SOURCES[root], train_config, label)
+
+
+def run_study(dataset: Any, config: StudyConfig, log: Any = print, workers: int = 1,
+              backend: Backend = LOCAL) -> dict[str, Any]:
+    """Run every training of the study (over ``workers`` processes or Ray tasks, each
+    training one task; every training's seed is ``config.train.seed``, so where they run does
+    not change them beyond the CPU's rounding); return the table as a JSON-able dict."""
     source = _CachedCrops(dataset)
     present = [f for f in FOOD_NAMES if f in set(source.table["food"])]
     missing = [f for f in config.study_foods if f not in present]
     if missing:
         raise ConfigError(f"study foods without attempts in the data set: {', '.join(missing)}")
     others = [f for f in present if f not in config.study_foods]
-    rng = np.random.default_rng(config.seed)
-    runs: list[dict[str, Any]] = []
+    order = list(np.random.default_rng(config.seed).permutation(others))
+    plan = _plan(config, present, others, order)
+    root = str(Path(dataset.root).resolve())
+    _SOURCES.clear()
+    _SOURCES[root] = source
+    items = [(root, replace(config.train, exclude=t.exclude, max_train=t.max_train), t.label)
+             for t in plan]
+    for t in plan:
+        log(f"[generalization] {t.label}: excluding {len(t.exclude)} foods, "
+            f"max_train={t.max_train}")
+    runs = map_trials(_train_task, items, workers=workers, desc="generalization",
+                      progress=False, unit="training", backend=backend,
+                      on_result=lambda i, r: log(f"[generalization] {r['label']}: done in "
+                                                 f"{r['wall_s']} s"), chunksize=1)
+    return _assemble(config, plan, runs, order)
 
-    def train(label: str, exclude: tuple[str, ...], max_train: int | None = None) -> dict:
-        log(f"[generalization] {label}: excluding {len(exclude)} foods, max_train={max_train}")
-        run = _run(source, replace(config.train, exclude=exclude, max_train=max_train), label)
-        runs.append(run)
-        log(f"[generalization] {label}: done in {run['wall_s']} s")
-        return run
 
-    # Fig. 2: every food in training (held-out contexts), then each study food left out.
-    all_in = train("all_foods", ())
+def _assemble(config: StudyConfig, plan: list[_Training], runs: list[dict[str, Any]],
+              order: list[str]) -> dict[str, Any]:
+    """The study's table from its trainings' results (in plan order)."""
+    by_label = dict(zip((t.label for t in plan), runs))
+    all_in = by_label["all_foods"]
     fig2 = {}
     for food in config.study_foods:
-        out = train(f"without_{food}", (food,))
+        out = by_label[f"without_{food}"]
         fig2[food] = {
             "in_training_dr": all_in["validation"][food]["greedy_success_dr"],
             "excluded_dr": out["excluded"][food]["greedy_success_dr"],
@@ -122,22 +177,13 @@ def run_study(dataset: Any, config: StudyConfig, log: Any = print) -> dict[str, 
             "best_fixed_dr": out["excluded"][food]["best_success_dr"],
             "best_fixed_action": out["excluded"][food]["best_action_dr"],
         }
-    # Fig. 3: the study foods all left out; more other foods, or more attempts.
-    order = list(rng.permutation(others))
-    by_foods = []
-    for k in config.food_counts:
-        if k > len(others):
-            continue
-        keep = set(order[:k])
-        exclude = tuple(f for f in present if f not in keep)
-        run = train(f"{k}_other_foods", exclude)
-        by_foods.append(_out_of_class(run, config.study_foods, n_foods=k, n_train=run["n_train"]))
-    by_attempts = []
-    exclude = tuple(config.study_foods)
-    for n in config.attempt_counts:
-        run = train(f"{n}_attempts", exclude, max_train=n)
-        by_attempts.append(_out_of_class(run, config.study_foods, n_foods=len(others),
-                                         n_train=run["n_train"]))
+    n_others = len(order)
+    by_foods = [_out_of_class(by_label[t.label], config.study_foods, n_foods=t.n_foods,
+                              n_train=by_label[t.label]["n_train"])
+                for t in plan if t.n_foods is not None]
+    by_attempts = [_out_of_class(by_label[t.label], config.study_foods, n_foods=n_others,
+                                 n_train=by_label[t.label]["n_train"])
+                   for t in plan if t.max_train is not None]
     return {"config": {"study_foods": list(config.study_foods),
                        "food_counts": list(config.food_counts),
                        "attempt_counts": list(config.attempt_counts),

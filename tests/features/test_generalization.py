@@ -59,3 +59,20 @@ def test_bad_study_foods_are_refused():
         StudyConfig(study_foods=("pizza",))
     with pytest.raises(ConfigError):
         StudyConfig(study_foods=())
+
+
+@pytest.mark.slow
+def test_the_trainings_run_as_worker_tasks_with_the_same_results(study, tmp_path):
+    from biteband_sim.dataset.reader import AttemptDataset
+    from biteband_sim.worker_pool import Backend
+
+    result, root = study
+    config = StudyConfig(study_foods=("banana",), food_counts=(1, 3), attempt_counts=(30, 60),
+                         train=tiny_config(epochs=1))
+    spread = run_study(AttemptDataset.open(root / "data"), config, log=lambda m: None,
+                       workers=2, backend=Backend("ray"))
+    def timeless(runs):
+        return [{k: v for k, v in run.items() if k != "wall_s"} for run in runs]
+
+    assert timeless(spread["runs"]) == timeless(result["runs"])
+    assert spread["fig2"] == result["fig2"] and spread["fig3_by_foods"] == result["fig3_by_foods"]
