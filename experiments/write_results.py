@@ -333,6 +333,19 @@ def paired_test_lines(summary: dict[str, Any]) -> list[str]:
     return lines + [""]
 
 
+def warm_start_lines(summary: dict[str, Any]) -> list[str]:
+    """How theta_0 was pretrained (Experiment 2), as the summary labels it; an Experiment 2
+    summary written before the label existed ran the full-feedback warm start."""
+    warm = summary.get("warm_start")
+    if warm and warm.get("label"):
+        rounds = f", {warm['rounds']} rounds" if warm.get("rounds") else ""
+        return [f"theta_0: {warm['label']}{rounds}.", ""]
+    if summary["experiment"] == "exp2":
+        return ["theta_0: full-feedback warm start (written before the warm start was labelled).",
+                ""]
+    return []
+
+
 def section(run: dict[str, Any], command: str, figures: list[str]) -> str:
     """One experiment's part of RESULTS.md."""
     summary, config = run["summary"], run["config"]
@@ -342,6 +355,7 @@ def section(run: dict[str, Any], command: str, figures: list[str]) -> str:
              f"{summary['counted_attempts_per_trial']}.", "",
              f"Best sets ({summary['best_set_definition']}): "
              + "; ".join(f"{f}: {', '.join(a)}" for f, a in summary["best_sets"].items()), ""]
+    lines += warm_start_lines(summary)
     lines += ["| learner | cumulative loss (mean [95 % CI]) | discarded tries |", "|---|---|---|"]
     for learner, entry in learners.items():
         lines.append(f"| {learner} | {_ci(entry['cumulative_loss'])} | {entry['discarded_tries']} |")

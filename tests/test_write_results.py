@@ -201,3 +201,15 @@ def test_exp1_convergence_shows_the_share_of_seeds_with_its_interval(tmp_path):
     text = _write(run, tmp_path / "out")
     assert "| greedy | 3.0 [2.5, 3.5] (90% [80%, 100%]) |" in text
     assert "mean 3.0 [2.5, 3.5], converged in 90% [80%, 100%] of seeds | holds |" in text
+
+
+def test_an_experiment_2_section_names_its_warm_start(tmp_path):
+    run = _paired_run(tmp_path)
+    text = _write(run, tmp_path / "out")
+    assert "theta_0: full-feedback warm start (written before the warm start was labelled)." in text
+    summary = json.loads((run / "summary.json").read_text())
+    summary["warm_start"] = {"mode": "bandit", "rounds": 6200,
+                             "label": "bandit-feedback warm start (one pass in the DR environment)"}
+    (run / "summary.json").write_text(json.dumps(summary))
+    text = _write(run, tmp_path / "out2")
+    assert "theta_0: bandit-feedback warm start (one pass in the DR environment), 6200 rounds." in text
