@@ -10,6 +10,13 @@ cells with another seed (and, optionally, another trial count), with the study's
 setting, and prints each point's log-likelihood, MAE, Spearman rho and best-strategy agreement
 on the study's seed (stored) and on the new one, side by side, with the noise floor of the new
 run's trial counts (``fitting.floor``: a simulator with the real robot's true rates).
+
+With two or more points, each later point is also compared with the first on the new draw
+(``paired``): the difference of log-likelihood, how many foods it raises, and the spread of
+that difference that the simulation's own sampling gives (``sim_sd``: every cell's simulated
+successes of both points redrawn from a binomial at their Jeffreys rates, independently, which
+over-states the spread of a common-random-numbers difference). The adoption rule of
+docs/validation.md reads these figures.
 """
 
 from __future__ import annotations
@@ -17,12 +24,16 @@ from __future__ import annotations
 import argparse
 import json
 from collections.abc import Sequence
+from dataclasses import astuple
 from pathlib import Path
+
+import numpy as np
 
 from biteband_sim.atomic import write_text_atomic
 from biteband_sim.fitting.cells import Cell
 from biteband_sim.fitting.evaluations import Evaluation, best_evaluation
 from biteband_sim.fitting.floor import noise_floor
+from biteband_sim.fitting.likelihood import cell_log_likelihood, predicted_rate
 from biteband_sim.fitting.physics_model import PhysicsModel
 from biteband_sim.fitting.scores import figures
 from biteband_sim.fitting.study import StudyFolder
@@ -56,7 +67,44 @@ def confirm(evaluation: Evaluation, model: PhysicsModel) -> dict[str, object]:
     floor = {k: v.to_json_dict() for k, v in noise_floor(fresh, 2000, model.seed).items()}
     return {"evaluation": evaluation.index, "params": evaluation.params,
             "study_seed": _summary(evaluation.cells), "new_seed": _summary(fresh),
-            "new_seed_floor": floor}
+            "new_seed_floor": floor, "new_cells": [list(astuple(c)) for c in fresh]}
+
+
+def _cells(result: dict[str, object]) -> list[Cell]:
+    return [Cell(*c) for c in result["new_cells"]]  # type: ignore[union-attr]
+
+
+def _redrawn_log_likelihood(cells: Sequence[Cell], draws: int,
+                            rng: np.random.Generator) -> np.ndarray:
+    """(draws,) the summed log-likelihood with each cell's simulated successes redrawn."""
+    m = np.array([c.sim_counted for c in cells])
+    p = predicted_rate(np.array([c.sim_successes for c in cells]), m)
+    s = rng.binomial(m, p, size=(draws, len(cells)))
+    k = np.array([c.real_successes for c in cells])
+    n = np.array([c.real_trials for c in cells])
+    return cell_log_likelihood(k, n, s, m).sum(axis=1)
+
+
+def paired(base: Sequence[Cell], other: Sequence[Cell], draws: int = 2000,
+           seed: int = 0) -> dict[str, object]:
+    """``other`` against ``base`` on the same cells: the log-likelihood difference, per food
+    and in all, the foods it raises, and the difference's simulation-sampling sd."""
+    def by_food(cells: Sequence[Cell]) -> dict[str, float]:
+        out: dict[str, float] = {}
+        for c in cells:
+            ll = float(cell_log_likelihood(c.real_successes, c.real_trials, c.sim_successes,
+                                           c.sim_counted))
+            out[c.food] = out.get(c.food, 0.0) + ll
+        return out
+
+    a, b = by_food(base), by_food(other)
+    delta = {food: b[food] - a[food] for food in a}
+    rng = np.random.default_rng(seed)
+    spread = _redrawn_log_likelihood(other, draws, rng) - _redrawn_log_likelihood(base, draws, rng)
+    return {"delta_log_likelihood": float(sum(delta.values())),
+            "sim_sd": float(np.std(spread)),
+            "foods_raised": sum(1 for v in delta.values() if v > 0), "foods": len(delta),
+            "by_food": delta}
 
 
 def _line(label: str, s: dict) -> str:
@@ -89,9 +137,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(_line(f"seed {args.seed}", r["new_seed"]))
         print("  floor      " + "  ".join(f"{k} {v['mean']:.3f} ({v['q05']:.3f}-{v['q95']:.3f})"
                                           for k, v in r["new_seed_floor"].items()), flush=True)
+    comparisons = [{"evaluation": r["evaluation"], "against": results[0]["evaluation"],
+                    **paired(_cells(results[0]), _cells(r), seed=args.seed)}
+                   for r in results[1:]]
+    for c in comparisons:
+        print(f"evaluation {c['evaluation']} against {c['against']} on seed {args.seed}: "
+              f"log-lik {c['delta_log_likelihood']:+.2f} (simulation sd {c['sim_sd']:.2f}), "
+              f"raises {c['foods_raised']} of {c['foods']} foods")
     if args.out is not None:
         doc = {"study": str(args.study), "seed": args.seed, "trials": model.trials,
-               "results": results}
+               "results": results, "paired": comparisons}
         write_text_atomic(args.out, json.dumps(doc, indent=1) + "\n")
     return 0
 

@@ -39,3 +39,17 @@ def test_the_point_is_re_simulated_on_its_cells_and_scored_beside_the_floor():
     better = confirm.confirm(evaluation, _Model({cells[0].key: (4, 5), cells[1].key: (1, 5),
                                                  cells[2].key: (0, 5)}))
     assert better["new_seed"]["log_likelihood"] > better["study_seed"]["log_likelihood"]
+
+
+def test_a_point_is_compared_with_the_first_food_by_food_with_its_simulation_spread():
+    confirm = _script()
+    base = (Cell("apple", "isolated", "VS-0", 2, 10, 10, 10),
+            Cell("carrot", "isolated", "TA-0", 0, 10, 0, 10))
+    other = (Cell("apple", "isolated", "VS-0", 2, 10, 3, 10),
+             Cell("carrot", "isolated", "TA-0", 0, 10, 1, 10))
+    result = confirm.paired(base, other, draws=500, seed=3)
+    assert result["foods"] == 2 and result["foods_raised"] == 1
+    assert result["by_food"]["apple"] > 0 > result["by_food"]["carrot"]
+    assert abs(result["delta_log_likelihood"] - sum(result["by_food"].values())) < 1e-9
+    assert result["sim_sd"] > 0
+    assert confirm.paired(base, base, draws=500, seed=3)["delta_log_likelihood"] == 0
