@@ -10,8 +10,12 @@ from attempts must be rebuilt from them:
 2. ``best-sets``: the best-set table the experiments score against;
 3. ``train`` / ``export``: the three featurizer checkpoints of ``models/`` and their features in
    ``data/logged/`` (the checkpoints and held-out foods of ``biteband_sim.online.defaults``);
-4. ``exp1``, ``exp2-banana``, ``exp2-carrot``: the study's run folders under ``--runs``;
-5. ``results``: ``experiments/RESULTS.md`` and its figures, written from those run folders.
+4. ``generalization``: the featurizer study of the paper's Figs. 2 and 3, written to
+   ``experiments/results/generalization/`` (docs/featurizer.md);
+5. ``exp1``, ``exp2-banana``, ``exp2-carrot``: the study's run folders under ``--runs``; Experiment
+   2 runs every learner, the post hoc one (``posthoc``, which reads the haptic features of the
+   logged data set) and LinUCB's alpha sweep (issue 31);
+6. ``results``: ``experiments/RESULTS.md`` and its figures, written from those run folders.
 
 Each step is a ``biteband`` (or script) command run in a subprocess; the chain stops at the first
 that fails. ``--from STEP`` resumes at a step (an experiment step interrupted mid-way keeps its
@@ -35,6 +39,13 @@ from biteband_sim.dataset.names import BACKGROUNDS
 from biteband_sim.online import defaults
 
 REPO = Path(__file__).resolve().parent.parent
+
+
+# The generalization study as docs/featurizer.md reports it (d = 256, 2 epochs, 11 trainings).
+GENERALIZATION = ("--foods", "apple,banana,carrot,grape", "--food-counts", "3,7,14",
+                  "--attempt-counts", "1000,2500,5000", "--dim", "256", "--epochs", "2")
+GENERALIZATION_OUT = "experiments/results/generalization"
+EXP2_LEARNERS = ",".join((*defaults.LEARNERS, defaults.POSTHOC))
 
 
 @dataclass(frozen=True)
@@ -70,8 +81,12 @@ def plan(data: str, runs: str, seeds: int, workers: int, preamble: str | None = 
         steps.append(Step(f"export-{name}", ("biteband", "export-features", "--data", data,
                                              "--checkpoint", checkpoint,
                                              "--out", f"data/logged/{name}.npz")))
+    steps.append(Step("generalization", (sys.executable, "experiments/generalization.py",
+                                         "--data", data, "--out", GENERALIZATION_OUT,
+                                         *GENERALIZATION, *w)))
     exp_runs = [("exp1", f"{runs}/exp1_n{seeds}", ("exp1",))]
-    exp_runs += [(f"exp2-{f}", f"{runs}/exp2_{f}", ("exp2", "--food", f))
+    exp_runs += [(f"exp2-{f}", f"{runs}/exp2_{f}",
+                  ("exp2", "--food", f, "--learners", EXP2_LEARNERS))
                  for f in defaults.EXP2_FOODS]
     results = [sys.executable, "experiments/write_results.py"]
     for name, out, sub in exp_runs:

@@ -2,21 +2,12 @@
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import pytest
-
-SCRIPT = Path(__file__).resolve().parents[1] / "experiments" / "regenerate.py"
+from script_loader import load_script
 
 
 def _script():
-    spec = importlib.util.spec_from_file_location("regenerate", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("regenerate", module)  # its dataclass looks its module up
-    spec.loader.exec_module(module)
-    return module
+    return load_script("regenerate")
 
 
 def _dry_run(capsys, *argv: str) -> tuple[int, list[str], str]:
@@ -31,6 +22,17 @@ def test_the_whole_chain_runs_in_order_without_a_range(capsys):
     assert rc == 0 and ran == names
     assert names[0] == "collect" and names[-1] == "results"
     assert names.index("best-sets") < names.index("exp1")
+    assert max(i for i, n in enumerate(names) if n.startswith("export-")) \
+        < names.index("generalization") < names.index("exp1")
+
+
+def test_experiment_2_runs_the_post_hoc_learner_and_experiment_1_does_not():
+    steps = {s.name: s.argv for s in _script().plan("D", "R", 30, 2)}
+    for food in ("banana", "carrot"):
+        learners = steps[f"exp2-{food}"][steps[f"exp2-{food}"].index("--learners") + 1]
+        assert learners.split(",")[-1] == "posthoc" and "linucb" in learners.split(",")
+    assert "--learners" not in steps["exp1"]
+    assert steps["generalization"][-4:] == ("--epochs", "2", "--workers", "2")
 
 
 def test_to_stops_after_its_step_and_from_resumes_at_its_own(capsys):
