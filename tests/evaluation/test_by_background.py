@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
 
 import pandas as pd
 import pytest
+from script_loader import load_script
 
 from biteband_sim.calibration import load_real_rates
 from biteband_sim.errors import ConfigError
@@ -15,8 +14,6 @@ from biteband_sim.evaluation.by_background import (
     format_scores,
     score_backgrounds,
 )
-
-SCRIPT = Path(__file__).resolve().parents[2] / "experiments" / "backgrounds_vs_real.py"
 
 
 def _rows(spec: list[tuple[str, str, str, int, int, int]]) -> pd.DataFrame:
@@ -71,9 +68,7 @@ def test_no_real_cell_is_refused() -> None:
 
 
 def test_script_rejects_a_missing_data_set(tmp_path, capsys) -> None:
-    spec = importlib.util.spec_from_file_location("backgrounds_vs_real", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = load_script("backgrounds_vs_real")
     assert module.main([str(tmp_path / "none")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("error: ")

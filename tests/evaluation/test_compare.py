@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import math
 from pathlib import Path
 
 import pytest
+from script_loader import load_script
 
 from biteband_sim.errors import ConfigError
 from biteband_sim.evaluation.compare import (
@@ -16,8 +16,6 @@ from biteband_sim.evaluation.compare import (
     format_comparison,
     load_table,
 )
-
-SCRIPT = Path(__file__).resolve().parents[2] / "experiments" / "compare_tables.py"
 
 
 def _table(outcomes: dict[str, dict[str, tuple[int, int]]], real: dict[str, dict[str, float]],
@@ -98,10 +96,7 @@ def test_load_table_rejects_what_is_not_a_table(tmp_path: Path) -> None:
 
 
 def _script():
-    spec = importlib.util.spec_from_file_location("compare_tables_script", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("compare_tables")
 
 
 def test_script_writes_json_and_fails_cleanly(tmp_path: Path,

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
+from script_loader import load_script
 
 from biteband_sim.errors import ConfigError
 from biteband_sim.evaluation.noise_floor import (
@@ -16,8 +15,6 @@ from biteband_sim.evaluation.noise_floor import (
     perfect_simulator_floor,
     table_cells,
 )
-
-SCRIPT = Path(__file__).resolve().parents[2] / "experiments" / "mae_floor.py"
 
 
 def _doc(cells: dict[tuple[str, str], tuple[int, int, float, int]]) -> dict[str, object]:
@@ -89,10 +86,7 @@ def test_bad_input_is_refused() -> None:
 
 
 def _script():
-    spec = importlib.util.spec_from_file_location("mae_floor", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("mae_floor")
 
 
 def test_script_writes_json_and_rejects_bad_input(tmp_path, capsys) -> None:

@@ -2,16 +2,13 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
-from pathlib import Path
 
 import pytest
+from script_loader import load_script
 
 from biteband_sim.errors import ConfigError
 from biteband_sim.evaluation.pooled import pool_tables, table_background
-
-SCRIPT = Path(__file__).resolve().parents[2] / "experiments" / "mae_floor.py"
 
 
 def _doc(background: str | None, cells: dict[tuple[str, str], tuple[int, int, float, int]],
@@ -76,9 +73,7 @@ def test_the_floor_script_pools_several_tables(tmp_path, capsys):
         path = tmp_path / f"{name}.json"
         path.write_text(json.dumps(_doc(name, {("apple", "VS-0"): cell})))
         paths.append(str(path))
-    spec = importlib.util.spec_from_file_location("mae_floor", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = load_script("mae_floor")
     out = tmp_path / "floor.json"
     assert module.main([*paths, "--draws", "100", "--json", str(out)]) == 0
     doc = json.loads(out.read_text())

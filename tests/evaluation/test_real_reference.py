@@ -2,18 +2,15 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
-from pathlib import Path
 
 import pytest
+from script_loader import load_script
 
 from biteband_sim.calibration.real_trials import load_real_rates
 from biteband_sim.errors import ConfigError
 from biteband_sim.evaluation.noise_floor import RealCell
 from biteband_sim.evaluation.real_reference import cross_background
-
-SCRIPT = Path(__file__).resolve().parents[2] / "experiments" / "mae_floor.py"
 
 
 def _cell(food: str, action: str, background: str, sim: tuple[int, int]) -> RealCell:
@@ -71,9 +68,7 @@ def test_the_floor_script_prints_the_reference_for_one_table_only(tmp_path, caps
     wall = {**doc, "config": {"background": "wall"}, "real_backgrounds": ["wall"]}
     wall_path = tmp_path / "wall.json"
     wall_path.write_text(json.dumps(wall))
-    spec = importlib.util.spec_from_file_location("mae_floor", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = load_script("mae_floor")
     assert module.main([str(path), "--draws", "50"]) == 0
     assert "prediction of its isolated rows, over the 1 cells" in capsys.readouterr().out
     assert module.main([str(path), str(wall_path), "--draws", "50"]) == 0
