@@ -138,10 +138,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", type=Path, help="also write the results as JSON (atomically)")
     args = p.parse_args(argv)
+    try:
+        scales = [float(s) for s in args.scales.split(",")]
+    except ValueError:
+        p.error(f"--scales takes comma-separated numbers > 0, got {args.scales!r}")
+    if min(scales) <= 0 or args.replays < 1 or args.attempts < 1:
+        p.error("--scales must be > 0, --replays and --attempts at least 1")
     data = load_dataset(defaults.EXP2_LOGGED[args.food])
     pool = [f for f in defaults.PAPER_16 if f not in defaults.EXP2_EXCLUDED[args.food]
             and f in data.food_names]
-    scales = [float(s) for s in args.scales.split(",")]
     lofo = choose_scale(data, pool, scales, max(1, args.replays // 3), args.attempts, args.seed)
     chosen = min(lofo, key=lambda s: lofo[s]["mean"])
     rates = jeffreys(*food_counts(data, args.food))

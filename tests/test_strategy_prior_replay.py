@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from script_loader import load_script
 
 from biteband_sim.bandit import LoggedDataset
@@ -60,3 +61,11 @@ def test_the_scale_is_scored_leaving_each_food_out():
     scores = s.choose_scale(data, ("a", "b", "c"), (1.0, 10.0), 2, 10, 0)
     assert set(scores) == {1.0, 10.0}
     assert all(v["mean"] >= 0 and v["worst_food_median"] >= 0 for v in scores.values())
+
+
+@pytest.mark.parametrize("argv", [["--scales", "1,x"], ["--scales", "0"], ["--replays", "0"]])
+def test_bad_options_are_refused_in_one_line(argv, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        _script().main(argv)
+    assert exit_.value.code == 2
+    assert "--scales" in capsys.readouterr().err.strip().splitlines()[-1]
