@@ -89,15 +89,8 @@ def paired(base: Sequence[Cell], other: Sequence[Cell], draws: int = 2000,
            seed: int = 0) -> dict[str, object]:
     """``other`` against ``base`` on the same cells: the log-likelihood difference, per food
     and in all, the foods it raises, and the difference's simulation-sampling sd."""
-    def by_food(cells: Sequence[Cell]) -> dict[str, float]:
-        out: dict[str, float] = {}
-        for c in cells:
-            ll = float(cell_log_likelihood(c.real_successes, c.real_trials, c.sim_successes,
-                                           c.sim_counted))
-            out[c.food] = out.get(c.food, 0.0) + ll
-        return out
-
-    a, b = by_food(base), by_food(other)
+    a = Evaluation(0, 0, {}, tuple(base)).food_log_likelihoods()
+    b = Evaluation(0, 0, {}, tuple(other)).food_log_likelihoods()
     delta = {food: b[food] - a[food] for food in a}
     rng = np.random.default_rng(seed)
     spread = _redrawn_log_likelihood(other, draws, rng) - _redrawn_log_likelihood(base, draws, rng)
