@@ -45,8 +45,9 @@ FLOOR = 0.05  # prior variance added on every logit
 def food_counts(data: LoggedDataset, food: str) -> tuple[np.ndarray, np.ndarray]:
     """(K,) successes and (K,) counted attempts of ``food`` in ``data``."""
     rows = data.food == data.food_names.index(food)
-    k = np.array([np.sum(1.0 - data.loss[rows & (data.action == a)]) for a in range(6)])
-    n = np.array([np.sum(rows & (data.action == a)) for a in range(6)], dtype=float)
+    actions = data.action[rows]
+    k = np.bincount(actions, weights=1.0 - data.loss[rows], minlength=data.n_actions)
+    n = np.bincount(actions, minlength=data.n_actions).astype(float)
     return k, n
 
 
