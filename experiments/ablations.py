@@ -4,8 +4,9 @@
         [--evaluation best] [--mechanisms all] [--workers 2] [--out runs/ablations.json]
 
 Six mechanisms of the physics were added because they moved particular cells of the bare-plate
-table (issue 30, point 4): the lettuce vein, the arch's give, the bearing couple, the TA aim,
-the torn slot's grip and the leaf die. Each is switched off here exactly as if it had never
+table (issue 30, point 4). Five stay: the lettuce vein, the arch's give, the bearing couple, the
+TA aim and the leaf die; the sixth, the torn slot's grip at 0.5, lost and was taken back to
+0.15 (docs/validation.md). Each is switched off here exactly as if it had never
 been added (``MECHANISMS``: a textual edit of the package, exported with ``git archive`` from
 HEAD into a temporary folder with this checkout's compiled hot loop copied in, so the switch
 reaches worker processes and the compiled loop alike). The cells it can act on (its foods and
@@ -88,9 +89,6 @@ MECHANISMS: dict[str, Mechanism] = {m.name: m for m in (
                 "        aim = center - TA_AIM_SHORT_M * across\n        aim[2] = item_top_z_m\n",
                 ""),),
               actions=("TA-0", "TA-90")),
-    Mechanism("slot_grip", "a torn slot keeps half its grip (0.15 before the change)",
-              (("biteband_sim/physics/skewer.py", "SLOT_GRIP_FRACTION = 0.5",
-                "SLOT_GRIP_FRACTION = 0.15"),)),
     Mechanism("leaf_die", "a leaf on the lettuce bed is punched through as over a die",
               (("biteband_sim/physics/skewer.py",
                 "        self._soft_supports: list[int] = []\n        if item.sheet:\n",

@@ -15,7 +15,7 @@ def _script():
 
 def test_every_switch_finds_its_text_exactly_once_in_the_checkout():
     ablations = _script()
-    assert len(ablations.MECHANISMS) == 6
+    assert len(ablations.MECHANISMS) == 5  # the torn slot's grip was taken back
     for mechanism in ablations.MECHANISMS.values():
         for path, old, new in mechanism.edits:
             assert (REPO / path).read_text().count(old) == 1, (mechanism.name, path)
@@ -25,10 +25,10 @@ def test_every_switch_finds_its_text_exactly_once_in_the_checkout():
 @needs_git
 def test_an_export_switches_the_mechanism_off_and_nothing_else(tmp_path):
     ablations = _script()
-    mechanism = ablations.MECHANISMS["slot_grip"]
+    mechanism = ablations.MECHANISMS["bearing_couple"]
     root = ablations.export_without(mechanism, tmp_path)
     skewer = (root / "biteband_sim/physics/skewer.py").read_text()
-    assert "SLOT_GRIP_FRACTION = 0.15" in skewer and "SLOT_GRIP_FRACTION = 0.5" not in skewer
+    assert "BEARING_COUPLE_FACTOR = 0.0" in skewer and "BEARING_COUPLE_FACTOR = 3.0" not in skewer
     plan = subprocess.run(["git", "-C", str(REPO), "show", "HEAD:biteband_sim/primitives/plan.py"],
                           capture_output=True, text=True, check=True).stdout
     assert (root / "biteband_sim/primitives/plan.py").read_text() == plan

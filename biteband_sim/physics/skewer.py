@@ -81,9 +81,12 @@ EXIT_MARGIN_M = 0.0002
 WEDGE_TAN = (0.5 * TINE_THICKNESS_M - 0.5 * TINE_TIP_SIZE_M) / TINE_TIP_LENGTH_M
 # A slot torn sideways through the flesh stops closing on a tine once it is this wide: the shank
 # width [m]. The flesh then presses only on the half of the shank's perimeter that leads the
-# tear (the side the tine pushes against); the trailing half faces the open slot.
+# tear (the side the tine pushes against); the trailing half faces the open slot, and what is
+# left is the flesh's friction on the leading side only. 0.15: raised to 0.5 for cantaloupe's TV
+# cells, and taken back when the cross-validated likelihood over foods judged it (-6.2 at 5
+# attempts a cell, -2.5 at 10; docs/validation.md, "The refit at 10 attempts a cell").
 SLOT_OPEN_M = 0.002
-SLOT_GRIP_FRACTION = 0.5
+SLOT_GRIP_FRACTION = 0.15
 # After a brittle split, what is left of grip, skin and tear strength: two loose halves only
 # rub on the tines (an estimate: Coulomb friction of the halves' own weight, ~15 %).
 SPLIT_HOLD_FRACTION = 0.15
