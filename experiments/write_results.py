@@ -14,10 +14,12 @@ read again: ``--run experiments/results/exp1_n30`` rewrites the same RESULTS.md 
 RESULTS.md holds a generated preamble (per run: the inputs, the trials, the wall time, and the
 choices counted from the attempts), then per experiment the command that produced it, the
 cumulative-loss table with 95 % bootstrap intervals, convergence (Exp. 1: failures before it
-and the share of seeds that converged, each with its interval), the paired tests of every pair
-of learners (raw and Holm-adjusted p-values), the paper's claims with their verdicts, and the
-figures. A run folder written before the paired tests and the convergence intervals existed
-gets "not available in this run folder" in their place; nothing is filled in by hand. ``--preamble`` adds free text (caveats) under the title.
+and the share of seeds that converged, each with its interval; Exp. 2: the unseen food's
+failures before it, median and mean, against issue 31's moonshot of at most 3), the paired
+tests of every pair of learners (raw and Holm-adjusted p-values), the paper's claims with their
+verdicts, and the figures. A run folder written before the paired tests and the convergence
+intervals existed gets "not available in this run folder" in their place; nothing is filled in
+by hand. ``--preamble`` adds free text (caveats) under the title.
 
 The command shown for a run is ``--command`` if given, else the one its config.json recorded;
 either way machine paths are taken out (an absolute ``--out`` becomes ``runs/<run name>``, any
@@ -312,6 +314,41 @@ def convergence_lines(summary: dict[str, Any]) -> list[str]:
     return lines + [""]
 
 
+# Issue 31's moonshot: an unseen food solved within this many failures (median over seeds).
+MOONSHOT_FAILURES = 3
+
+
+def _median_until_converged(failures: list[int], converged: list[bool]) -> float:
+    """The median failures before convergence, a seed that never converged counting as
+    infinitely many (its failures within the horizon are only a lower bound)."""
+    return statistics.median(f if c else math.inf for f, c in zip(failures, converged))
+
+
+def unseen_food_lines(summary: dict[str, Any]) -> list[str]:
+    """Exp. 2's unseen food: per learner the failures before its choices stay in the food's
+    best set (median, mean [95 % CI]), the share of seeds that converged and the seeds solved
+    within MOONSHOT_FAILURES failures; or a line saying the run folder has no per-seed counts."""
+    food = summary["food"]
+    entries = {lr: e.get("convergence", {}).get(food) for lr, e in summary["learners"].items()}
+    if any(c is None or "failures_before_per_seed" not in c for c in entries.values()):
+        return [f"Failures on {food} before convergence: not available in this run folder.", ""]
+    lines = [f"The unseen food, {food}: failures before convergence ("
+             + summary.get("convergence_definition", "see summary.json") + "). The median counts a seed that never "
+             f"converged as infinitely many; the moonshot is a median of at most "
+             f"{MOONSHOT_FAILURES}.", "",
+             "| learner | median | mean [95 % CI] | seeds converged | seeds solved within "
+             f"{MOONSHOT_FAILURES} failures | moonshot |", "|---|---:|---|---:|---:|---|"]
+    for learner, c in entries.items():
+        fails, conv = c["failures_before_per_seed"], c["converged_per_seed"]
+        median = _median_until_converged(fails, conv)
+        solved = sum(1 for f, ok in zip(fails, conv) if ok and f <= MOONSHOT_FAILURES)
+        shown = "not reached" if math.isinf(median) else f"{median:g}"
+        lines.append(f"| {learner} | {shown} | {_ci(c['failures_before'])} | "
+                     f"{_share(sum(conv), len(conv))} | {_share(solved, len(conv))} | "
+                     f"{'met' if median <= MOONSHOT_FAILURES else 'not met'} |")
+    return lines + [""]
+
+
 def paired_test_lines(summary: dict[str, Any]) -> list[str]:
     """The paired tests of the final cumulative losses (raw and Holm-adjusted p-values), or a
     line saying the run folder has none."""
@@ -362,6 +399,8 @@ def section(run: dict[str, Any], command: str, figures: list[str]) -> str:
     lines.append("")
     if summary["experiment"] == "exp1":
         lines += convergence_lines(summary)
+    else:
+        lines += unseen_food_lines(summary)
     lines += paired_test_lines(summary)
     lines += ["| paper claim | what the simulation shows | verdict |", "|---|---|---|"]
     for claim in summary["paper_claims"]:

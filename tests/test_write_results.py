@@ -206,3 +206,28 @@ def test_an_experiment_2_section_names_its_warm_start(tmp_path):
     (run / "summary.json").write_text(json.dumps(summary))
     text = _write(run, tmp_path / "out2")
     assert "theta_0: bandit-feedback warm start (one pass in the DR environment), 6200 rounds." in text
+
+
+def test_experiment_2_reports_the_unseen_food_against_the_moonshot(tmp_path):
+    run = _paired_run(tmp_path)
+    summary = json.loads((run / "summary.json").read_text())
+    summary["convergence_definition"] = "k"
+
+    def conv(fails: list[int], converged: list[bool]) -> dict:
+        return {"failures_before": _ci(sum(fails) / len(fails)), "converged_fraction": 0.5,
+                "failures_before_per_seed": fails, "converged_per_seed": converged}
+
+    # linucb: 2 of 4 seeds converged, with 1 and 5 failures; the others never did, so its median
+    # lies between 5 and infinity. greedy: every seed converged within 3 but one.
+    summary["learners"]["linucb"]["convergence"] = {"banana": conv([1, 5, 9, 9], [True, True, False, False])}
+    summary["learners"]["greedy"]["convergence"] = {"banana": conv([0, 2, 3, 7], [True] * 4)}
+    (run / "summary.json").write_text(json.dumps(summary))
+    text = _write(run, tmp_path / "out")
+    assert "The unseen food, banana: failures before convergence (k)." in text
+    assert "| linucb | not reached | 6.0 [5.5, 6.5] | 2 of 4 (50.0%) | 1 of 4 (25.0%) | not met |" in text
+    assert "| greedy | 2.5 | 3.0 [2.5, 3.5] | 4 of 4 (100.0%) | 3 of 4 (75.0%) | met |" in text
+
+
+def test_experiment_2_without_per_seed_convergence_says_so(run_folder, tmp_path):
+    text = _write(run_folder, tmp_path / "out")
+    assert "Failures on banana before convergence: not available in this run folder." in text
