@@ -5,7 +5,9 @@
 
 Trials (learner x seed index) run in worker processes (``biteband_sim.worker_pool.map_trials``,
 spawn pool); each is a pure function of its job, so the attempts table does not depend on the
-number of workers. The run folder receives ``config.json`` first (it claims the folder), then
+number of workers. A pretrained theta (Experiment 2) is made once per learner before the
+trials, the fits spread over the workers, and kept under ``trials/pretrain/`` for every trial to load
+(``online.pretrain``). The run folder receives ``config.json`` first (it claims the folder), then
 each finished trial under ``trials/`` (``online.trial_cache``: what ``resume`` picks up after an
 interruption), then ``attempts.parquet``, ``summary.json`` and the figures, each written
 atomically; ``trials/`` goes once they are written.
@@ -25,7 +27,8 @@ from biteband_sim.online.defaults import POSTHOC
 from biteband_sim.online.errors import ExperimentInputError
 from biteband_sim.online.run_folder import (FORMAT_NAME, FORMAT_VERSION, check_run_folder,
                                            remove_debris, write_json)
-from biteband_sim.online.trial import TrialJob, TrialResult, run_trial
+from biteband_sim.online.learner_names import pretrain_learner
+from biteband_sim.online.trial import TrialJob, TrialResult, run_pretraining, run_trial
 from biteband_sim.online.trial_cache import TrialCache
 from biteband_sim.worker_pool import LOCAL, Backend, map_trials
 
@@ -131,7 +134,8 @@ def run_experiment(config: ExperimentConfig, out: Path, workers: int = 1, force:
         (out / stale).unlink(missing_ok=True)  # a forced rerun never leaves old results beside new config
     _write_config(out, config, key, inputs, command, record_dir, code_fields)
     jobs = [TrialJob(config, learner, s,
-                     str(record_dir) if record_dir is not None and s == RECORDED_SEED_INDEX else None)
+                     str(record_dir) if record_dir is not None and s == RECORDED_SEED_INDEX else None,
+                     _pretrain_store(config, cache, learner))
             for learner in config.learners for s in range(config.seeds)]
     results, wall_s, resumed = _run_trials(config, jobs, cache, workers, progress, backend)
     summary = _write_results(config, out, results, best, workers, wall_s, resumed)
@@ -160,6 +164,7 @@ def _run_trials(config: ExperimentConfig, jobs: list[TrialJob], cache: TrialCach
     done = {i: r for i, r in enumerate(cache.load(j) for j in jobs) if r is not None}
     todo = [i for i in range(len(jobs)) if i not in done]
     wall0 = time.perf_counter()
+    _pretrain_first(config, [jobs[i] for i in todo], workers, progress, backend)
     fresh: list[TrialResult] = map_trials(
         run_trial, [jobs[i] for i in todo], workers, f"{config.experiment} trials", progress,
         unit="trial", on_result=lambda k, result: cache.save(jobs[todo[k]], result),
@@ -167,6 +172,31 @@ def _run_trials(config: ExperimentConfig, jobs: list[TrialJob], cache: TrialCach
     wall_s = time.perf_counter() - wall0
     done.update(zip(todo, fresh))
     return [done[i] for i in range(len(jobs))], wall_s, len(jobs) - len(todo)
+
+
+def _pretrain_store(config: ExperimentConfig, cache: TrialCache, learner: str) -> str | None:
+    """Where ``learner``'s pretraining is kept while the run lasts (None: no pretraining)."""
+    if not config.pretrain_foods:
+        return None
+    from biteband_sim.online.pretrain import store_name
+
+    assert config.warm_start is not None  # ExperimentConfig sets it with pretrain_foods
+    return str(cache.folder / "pretrain" / store_name(pretrain_learner(learner), config.warm_start))
+
+
+def _pretrain_first(config: ExperimentConfig, jobs: list[TrialJob], workers: int,
+                    progress: bool, backend: Backend) -> None:
+    """Make each pretraining the pending ``jobs`` need once, one per worker at a time, before
+    the trials: otherwise every worker would make every learner's again. A fit already stored
+    (a resumed run) is read, not made; a trial that finds no file makes its own, the same."""
+    first: dict[str, TrialJob] = {}
+    for job in jobs:
+        if job.pretrain_store is not None:
+            first.setdefault(job.pretrain_store, job)
+    if first:
+        map_trials(run_pretraining, list(first.values()), workers,
+                   f"{config.experiment} pretraining", progress, unit="fit", chunksize=1,
+                   backend=backend)
 
 
 def _write_results(config: ExperimentConfig, out: Path, results: list[TrialResult],

@@ -13,19 +13,24 @@ replacement from the experiment seed (the same rows for every learner and trial)
 * ``"full"``: every learner starts from the same doubly robust full-feedback fit
   (``bandit.warm_start``, ``"dr"``), made once and copied into each trial's policy.
 
-Either fit is cached per process (one at a time: each holds K (d x d) matrices). Only the
-oracle is copied: a trial's policy keeps its own generator and starts its round counter at 0
+Either fit is cached per process (one at a time: each holds K (d x d) matrices) and, given a
+``store`` path, kept in that file (a pickle tagged with the fit's inputs): the experiment makes
+each fit once, in parallel, before its trials (``experiment.py``), and every trial on the
+machine loads it instead of making it again; a missing or foreign file is made afresh, with the
+same result. Only the oracle is copied: a trial's policy keeps its own generator and starts its round counter at 0
 in both modes (so SquareCB's schedule starts afresh on the unseen food either way).
 """
 
 from __future__ import annotations
 
 import copy
+import pickle
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from biteband_sim.atomic import atomic_write
 from biteband_sim.bandit import (LoggedDataset, Policy, UniformRandom, load_dataset, warm_start,
                                  warm_start_bandit)
 from biteband_sim.bandit.oracle import RegressionOracle
@@ -52,6 +57,7 @@ class Pretraining:
 
 
 _CACHE: dict[tuple[object, ...], Pretraining] = {}
+STORE_FORMAT = "biteband-pretraining"
 
 
 def pretrain_rows(dataset: LoggedDataset, foods: tuple[str, ...], rows: int | None,
@@ -95,8 +101,9 @@ def pretrained_oracle(logged: str, foods: tuple[str, ...], rows: int | None, see
 
 def pretrain(logged: str, foods: tuple[str, ...], rows: int | None, seed: int, dim: int,
              learner: str, params: LearnerParams, mode: str,
-             rounds: int | None = None) -> Pretraining:
-    """``learner``'s pretrained oracle under warm start ``mode`` (cached per process).
+             rounds: int | None = None, store: str | Path | None = None) -> Pretraining:
+    """``learner``'s pretrained oracle under warm start ``mode`` (cached per process, and in
+    ``store`` when given: read from it if it holds this fit, else made and written there).
 
     ``"full"`` fits are shared by every learner (only lambda matters); ``"bandit"`` runs are
     the learner's own, drawn from ``seeding.pretrain_generators(seed, learner)``.
@@ -108,7 +115,10 @@ def pretrain(logged: str, foods: tuple[str, ...], rows: int | None, seed: int, d
     who = (learner, params) if mode == "bandit" else ()
     key = (str(path.resolve()), path.stat().st_mtime_ns if path.is_file() else None, foods,
            rows, seed, dim, params.lam, mode, rounds, who)
-    if key not in _CACHE:
+    if key in _CACHE:
+        return _CACHE[key]
+    fit = None if store is None else _load_stored(Path(store), key)
+    if fit is None:
         data = pretrain_rows(load_logged(logged), foods, rows, seed)
         if data.dim != dim:
             raise ExperimentInputError(
@@ -116,9 +126,36 @@ def pretrain(logged: str, foods: tuple[str, ...], rows: int | None, seed: int, d
                 "export the data set with the experiment's checkpoint")
         fit = _bandit_fit(data, seed, learner, params, rounds) if mode == "bandit" \
             else _full_fit(data, params.lam)
-        _CACHE.clear()  # one fit per process: each holds K (d x d) matrices
-        _CACHE[key] = fit
-    return _CACHE[key]
+        if store is not None:
+            _save_stored(Path(store), key, fit)
+    _CACHE.clear()  # one fit per process: each holds K (d x d) matrices
+    _CACHE[key] = fit
+    return fit
+
+
+def store_name(learner: str, mode: str) -> str:
+    """The file name of a stored fit: the learner's own (bandit) or the shared one (full)."""
+    return f"{learner if mode == 'bandit' else 'full'}.pkl"
+
+
+def _load_stored(store: Path, key: tuple[object, ...]) -> Pretraining | None:
+    """The fit ``store`` holds for ``key``; None when it is missing, unreadable or another's."""
+    try:
+        with open(store, "rb") as handle:
+            payload = pickle.load(handle)
+    except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError, ValueError):
+        return None
+    if not isinstance(payload, dict) or payload.get("format") != STORE_FORMAT \
+            or payload.get("key") != key or not isinstance(payload.get("fit"), Pretraining):
+        return None
+    return payload["fit"]
+
+
+def _save_stored(store: Path, key: tuple[object, ...], fit: Pretraining) -> None:
+    store.parent.mkdir(parents=True, exist_ok=True)
+    with atomic_write(store, "wb") as handle:
+        pickle.dump({"format": STORE_FORMAT, "key": key, "fit": fit}, handle,
+                    protocol=pickle.HIGHEST_PROTOCOL)
 
 
 def _full_fit(data: LoggedDataset, lam: float) -> Pretraining:

@@ -4,7 +4,8 @@
 so (``pretrain``: the learner's own bandit warm start, or the shared full-feedback fit; the
 ``posthoc`` learner starts from LinUCB's and gets its haptic model, ``online.haptic``), builds
 the trial's per-food worlds and runs the online loop. The featurizer and the
-pretrained oracle are loaded once per process. Results depend only on the job, never on the
+pretrained oracle are loaded once per process; ``run_pretraining(TrialJob)`` makes the
+pretraining alone, into the file the job names, so that the experiment makes each one once. Results depend only on the job, never on the
 process or the number of workers.
 """
 
@@ -29,6 +30,7 @@ class TrialJob:
     learner: str
     seed_index: int
     record_dir: str | None = None  # recordings of this trial's attempts go here (None: none)
+    pretrain_store: str | None = None  # the file its pretrained oracle is kept in (None: none)
 
 
 @dataclass(frozen=True)
@@ -66,6 +68,27 @@ def _haptic_model(config: ExperimentConfig, learner: str) -> Any:
     return haptic_model(config)
 
 
+def _pretraining(job: TrialJob, dim: int) -> Any:
+    """The job's ``Pretraining`` (``online.pretrain``, kept in ``job.pretrain_store`` when it
+    names one); None when the experiment pretrains nothing."""
+    cfg = job.config
+    if not cfg.pretrain_foods:
+        return None
+    from biteband_sim.online.pretrain import pretrain
+
+    assert cfg.logged is not None and cfg.warm_start is not None  # ExperimentConfig sees to both
+    return pretrain(cfg.logged, cfg.pretrain_foods, cfg.pretrain_rows, cfg.seed, dim,
+                    pretrain_learner(job.learner), cfg.params, cfg.warm_start,
+                    cfg.pretrain_rounds, job.pretrain_store)
+
+
+def run_pretraining(job: TrialJob) -> int:
+    """Make (or find) the job's pretraining and keep it in ``job.pretrain_store``, so that its
+    trials load it; returns the rows it saw. For the worker pool, before the trials."""
+    fit = _pretraining(job, load_featurizer(job.config.checkpoint).dim)
+    return 0 if fit is None else int(fit.rows)
+
+
 def run_trial(job: TrialJob) -> TrialResult:
     """Run one trial; raises what the loop raises (typed ``BitebandError`` on bad input)."""
     from biteband_sim.online.loop import run_online
@@ -77,13 +100,10 @@ def run_trial(job: TrialJob) -> TrialResult:
     policy = make_policy(job.learner, featurizer.dim, cfg.params,
                          policy_generator(cfg.seed, job.learner, job.seed_index),
                          _haptic_model(cfg, job.learner))
-    fit = None
-    if cfg.pretrain_foods:
-        from biteband_sim.online.pretrain import install_oracle, pretrain
+    fit = _pretraining(job, featurizer.dim)
+    if fit is not None:
+        from biteband_sim.online.pretrain import install_oracle
 
-        fit = pretrain(cfg.logged, cfg.pretrain_foods, cfg.pretrain_rows, cfg.seed, featurizer.dim,
-                       pretrain_learner(job.learner), cfg.params, cfg.warm_start,
-                       cfg.pretrain_rounds)
         install_oracle(policy, fit.oracle)
     worlds = FoodWorlds(cfg.seed, job.seed_index, cfg.stuck_discards, background=cfg.background)
     hook = None

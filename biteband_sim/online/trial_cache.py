@@ -4,7 +4,9 @@ While an experiment runs, every trial that finishes is written to
 ``<run folder>/trials/<learner>-seed<NNN>.pkl`` (atomically), tagged with the run's experiment
 key. ``exp1/exp2 --resume`` reuses the trials found there and runs only the others; a trial is
 a pure function of its job, so the resumed run's table is the one an uninterrupted run writes.
-The folder is removed once ``attempts.parquet`` and ``summary.json`` are written. Files are
+Experiment 2's pretrained oracles wait in ``trials/pretrain/`` (``online.pretrain``) for the
+trials that load them. The folder is removed once ``attempts.parquet`` and ``summary.json`` are
+written. Files are
 Python pickles (exact types and floats); only files this package wrote into a run folder that
 the user claimed are read.
 """

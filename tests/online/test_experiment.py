@@ -1,6 +1,7 @@
 """A short Experiment 1 end to end in the physics: run folder, determinism, worker count."""
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -135,20 +136,30 @@ def test_exp2_without_its_logged_data_is_refused(tiny_checkpoint, best_sets_file
     assert "logged data set" in capsys.readouterr().err
 
 
-@pytest.mark.slow
-def test_a_short_experiment_2_pretrains_and_draws_figures_7_and_8(tiny_checkpoint, best_sets_file, tmp_path):
+def _logged(tmp_path, n):
+    """A random logged data set of ``n`` rows over the paper's 16 foods, d = 8."""
     import numpy as np
 
     from biteband_sim.bandit import LoggedDataset, save_dataset
-    from biteband_sim.online.config import exp2_config
     from biteband_sim.online.defaults import PAPER_16
 
     rng = np.random.default_rng(0)
-    n = 120
     logged = tmp_path / "logged.npz"
     save_dataset(LoggedDataset(features=rng.random((n, 8)), food=np.arange(n) % 16, food_names=PAPER_16,
                                action=rng.integers(0, 6, n), loss=rng.integers(0, 2, n).astype(float),
                                propensity=np.full(n, 1 / 6)), logged)
+    return logged
+
+
+@pytest.mark.slow
+def test_a_short_experiment_2_pretrains_and_draws_figures_7_and_8(tiny_checkpoint, best_sets_file, tmp_path):
+    import numpy as np
+
+    from biteband_sim.online.config import exp2_config
+    from biteband_sim.online.defaults import PAPER_16
+
+    n = 120
+    logged = _logged(tmp_path, n)
     cfg = exp2_config("banana", blocks=(("banana", 1), ("grape", 1), ("banana", 1)), learners=("linucb",),
                       linucb_alphas=(0.01, 3.0), seeds=1, checkpoint=str(tiny_checkpoint),
                       logged=str(logged), best_sets=str(best_sets_file))
@@ -265,17 +276,7 @@ def test_an_experiment_1_whose_driver_is_killed_resumes_to_the_undisturbed_run_f
 @pytest.mark.slow
 def test_an_experiment_2_whose_driver_is_killed_resumes_to_the_undisturbed_run_folder(
         tiny_checkpoint, best_sets_file, tmp_path, kill_when, capsys):
-    import numpy as np
-
-    from biteband_sim.bandit import LoggedDataset, save_dataset
-    from biteband_sim.online.defaults import PAPER_16
-
-    rng = np.random.default_rng(0)
-    n = 60
-    logged = tmp_path / "logged.npz"
-    save_dataset(LoggedDataset(features=rng.random((n, 8)), food=np.arange(n) % 16, food_names=PAPER_16,
-                               action=rng.integers(0, 6, n), loss=rng.integers(0, 2, n).astype(float),
-                               propensity=np.full(n, 1 / 6)), logged)
+    logged = _logged(tmp_path, 60)
     argv = ["exp2", "--food", "banana", "--blocks", "1,1,1", "--learners", "greedy,linucb",
             "--linucb-alphas", "none", "--seeds", "1", "--checkpoint", str(tiny_checkpoint), "--logged", str(logged),
             "--best-sets", str(best_sets_file), "--no-progress", "--json", "--out"]
@@ -292,3 +293,46 @@ def test_exp2_blocks_take_three_counts(capsys):
     assert "--blocks takes 3 integers >= 1 (e.g. 20,5,5), got '20,5'" in capsys.readouterr().err
     assert main(["exp2", "--food", "kiwi", "--blocks", "1,1,1"]) == 2
     assert "unknown Experiment 2 food 'kiwi'" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_experiment_2_pretrains_each_learner_once_and_its_table_is_the_one_worker_table(
+        tiny_checkpoint, best_sets_file, tmp_path, monkeypatch):
+    from biteband_sim.online import experiment as experiment_module
+    from biteband_sim.online.config import exp2_config
+
+    cfg = exp2_config("banana", blocks=(("banana", 1), ("grape", 1), ("banana", 1)),
+                      learners=("greedy", "linucb"), linucb_alphas=(), seeds=2,
+                      checkpoint=str(tiny_checkpoint), logged=str(_logged(tmp_path, 60)),
+                      best_sets=str(best_sets_file))
+    made = []
+    real_map = experiment_module.map_trials
+
+    def recording_map(fn, items, *args, **kwargs):
+        if fn is experiment_module.run_pretraining:
+            made.extend((job.learner, Path(job.pretrain_store).name) for job in items)
+        return real_map(fn, items, *args, **kwargs)
+
+    monkeypatch.setattr(experiment_module, "map_trials", recording_map)
+    run_experiment(cfg, tmp_path / "two", workers=2, progress=False)
+    assert made == [("greedy", "greedy.pkl"), ("linucb", "linucb.pkl")]
+    assert not (tmp_path / "two" / "trials").exists()  # the stored fits go with the trials
+    run_experiment(cfg, tmp_path / "one", workers=1, progress=False)
+    _same_run_folder(tmp_path / "two", tmp_path / "one")
+
+
+def test_the_posthoc_learner_loads_linucbs_stored_pretraining_and_full_fits_share_one(tmp_path):
+    from biteband_sim.online import experiment as experiment_module
+    from biteband_sim.online.config import exp2_config
+    from biteband_sim.online.trial_cache import TrialCache
+
+    cache = TrialCache(tmp_path, "key")
+    kw = {"checkpoint": "c.pt", "logged": "l.npz", "best_sets": "b.json"}
+    bandit = exp2_config("banana", learners=("linucb", "posthoc"), linucb_alphas=(), **kw)
+    store = experiment_module._pretrain_store
+    assert store(bandit, cache, "posthoc") == store(bandit, cache, "linucb") == \
+        str(tmp_path / "trials" / "pretrain" / "linucb.pkl")
+    full = exp2_config("banana", learners=("greedy", "lints"), warm_start="full", **kw)
+    assert store(full, cache, "greedy") == store(full, cache, "lints") == \
+        str(tmp_path / "trials" / "pretrain" / "full.pkl")
+    assert store(exp1_config(), cache, "greedy") is None

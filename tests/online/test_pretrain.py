@@ -85,3 +85,30 @@ def test_bandit_warm_start_is_each_learners_own_and_flows_from_the_seed(tmp_path
     assert other.action_counts != uniform.action_counts or \
         not np.array_equal(other.oracle.gram(0), uniform.oracle.gram(0))
     assert fit("greedy", rounds=200)[0].rounds == 200
+
+
+def test_a_stored_fit_is_read_back_whole_and_a_foreign_one_is_made_afresh(tmp_path, monkeypatch):
+    path = _logged(tmp_path)
+    foods, params, store = ("apple", "banana"), LearnerParams(lam=1.0), tmp_path / "fit.pkl"
+    made = pretrain(path, foods, None, 0, 5, "linucb", params, "bandit", store=store)
+    assert store.is_file()
+    pretrain_module._CACHE.clear()
+
+    def no_fit(*args, **kwargs):
+        raise AssertionError("the stored fit should have been read")
+
+    monkeypatch.setattr(pretrain_module, "_bandit_fit", no_fit)
+    read = pretrain(path, foods, None, 0, 5, "linucb", params, "bandit", store=store)
+    assert read.action_counts == made.action_counts and read.rounds == made.rounds
+    for a in range(6):
+        np.testing.assert_array_equal(read.oracle.gram(a), made.oracle.gram(a))
+        np.testing.assert_array_equal(read.oracle.inverse(a), made.oracle.inverse(a))
+    monkeypatch.undo()
+    pretrain_module._CACHE.clear()
+    other = pretrain(path, foods, None, 1, 5, "linucb", params, "bandit", store=store)  # another seed
+    assert other.action_counts != made.action_counts or \
+        not np.array_equal(other.oracle.gram(0), made.oracle.gram(0))
+    store.write_bytes(b"not a pickle")
+    pretrain_module._CACHE.clear()
+    again = pretrain(path, foods, None, 0, 5, "linucb", params, "bandit", store=store)
+    np.testing.assert_array_equal(again.oracle.gram(0), made.oracle.gram(0))
