@@ -187,11 +187,12 @@ def _pretrain_store(config: ExperimentConfig, cache: TrialCache, learner: str) -
 def _pretrain_first(config: ExperimentConfig, jobs: list[TrialJob], workers: int,
                     progress: bool, backend: Backend) -> None:
     """Make each pretraining the pending ``jobs`` need once, one per worker at a time, before
-    the trials: otherwise every worker would make every learner's again. A fit already stored
-    (a resumed run) is read, not made; a trial that finds no file makes its own, the same."""
+    the trials: otherwise every worker would make every learner's again. A store already on
+    disk (a resumed run: the run folder's key is the run's) is left to the trials, which read
+    it; one that does not hold their fit after all is made by each trial afresh, the same."""
     first: dict[str, TrialJob] = {}
     for job in jobs:
-        if job.pretrain_store is not None:
+        if job.pretrain_store is not None and not Path(job.pretrain_store).is_file():
             first.setdefault(job.pretrain_store, job)
     if first:
         map_trials(run_pretraining, list(first.values()), workers,

@@ -14,7 +14,7 @@ replacement from the experiment seed (the same rows for every learner and trial)
   (``bandit.warm_start``, ``"dr"``), made once and copied into each trial's policy.
 
 Either fit is cached per process (one at a time: each holds K (d x d) matrices) and, given a
-``store`` path, kept in that file (a pickle tagged with the fit's inputs): the experiment makes
+``store`` path, kept in that file (``tagged_pickle``, tagged with the fit's inputs): the experiment makes
 each fit once, in parallel, before its trials (``experiment.py``), and every trial on the
 machine loads it instead of making it again; a missing or foreign file is made afresh, with the
 same result. Only the oracle is copied: a trial's policy keeps its own generator and starts its round counter at 0
@@ -24,19 +24,18 @@ in both modes (so SquareCB's schedule starts afresh on the unseen food either wa
 from __future__ import annotations
 
 import copy
-import pickle
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from biteband_sim.atomic import atomic_write
 from biteband_sim.bandit import (LoggedDataset, Policy, UniformRandom, load_dataset, warm_start,
                                  warm_start_bandit)
 from biteband_sim.bandit.oracle import RegressionOracle
 from biteband_sim.online.errors import ExperimentInputError
 from biteband_sim.online.learners import LearnerParams, make_policy
 from biteband_sim.online.seeding import pretrain_generators, subsample_generator
+from biteband_sim.tagged_pickle import read_tagged, write_tagged
 
 
 @dataclass(frozen=True, eq=False)
@@ -117,7 +116,7 @@ def pretrain(logged: str, foods: tuple[str, ...], rows: int | None, seed: int, d
            rows, seed, dim, params.lam, mode, rounds, who)
     if key in _CACHE:
         return _CACHE[key]
-    fit = None if store is None else _load_stored(Path(store), key)
+    fit = None if store is None else read_tagged(store, STORE_FORMAT, key, Pretraining)
     if fit is None:
         data = pretrain_rows(load_logged(logged), foods, rows, seed)
         if data.dim != dim:
@@ -127,7 +126,7 @@ def pretrain(logged: str, foods: tuple[str, ...], rows: int | None, seed: int, d
         fit = _bandit_fit(data, seed, learner, params, rounds) if mode == "bandit" \
             else _full_fit(data, params.lam)
         if store is not None:
-            _save_stored(Path(store), key, fit)
+            write_tagged(store, STORE_FORMAT, key, fit)
     _CACHE.clear()  # one fit per process: each holds K (d x d) matrices
     _CACHE[key] = fit
     return fit
@@ -136,26 +135,6 @@ def pretrain(logged: str, foods: tuple[str, ...], rows: int | None, seed: int, d
 def store_name(learner: str, mode: str) -> str:
     """The file name of a stored fit: the learner's own (bandit) or the shared one (full)."""
     return f"{learner if mode == 'bandit' else 'full'}.pkl"
-
-
-def _load_stored(store: Path, key: tuple[object, ...]) -> Pretraining | None:
-    """The fit ``store`` holds for ``key``; None when it is missing, unreadable or another's."""
-    try:
-        with open(store, "rb") as handle:
-            payload = pickle.load(handle)
-    except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError, ValueError):
-        return None
-    if not isinstance(payload, dict) or payload.get("format") != STORE_FORMAT \
-            or payload.get("key") != key or not isinstance(payload.get("fit"), Pretraining):
-        return None
-    return payload["fit"]
-
-
-def _save_stored(store: Path, key: tuple[object, ...], fit: Pretraining) -> None:
-    store.parent.mkdir(parents=True, exist_ok=True)
-    with atomic_write(store, "wb") as handle:
-        pickle.dump({"format": STORE_FORMAT, "key": key, "fit": fit}, handle,
-                    protocol=pickle.HIGHEST_PROTOCOL)
 
 
 def _full_fit(data: LoggedDataset, lam: float) -> Pretraining:

@@ -321,6 +321,27 @@ def test_experiment_2_pretrains_each_learner_once_and_its_table_is_the_one_worke
     _same_run_folder(tmp_path / "two", tmp_path / "one")
 
 
+def test_a_resumed_run_leaves_the_stores_already_on_disk_to_its_trials(tmp_path, monkeypatch):
+    from types import SimpleNamespace
+
+    from biteband_sim.online import experiment as experiment_module
+
+    kept = tmp_path / "greedy.pkl"
+    kept.write_bytes(b"a fit")
+    jobs = [SimpleNamespace(learner=name, pretrain_store=str(tmp_path / f"{name}.pkl"))
+            for name in ("greedy", "linucb", "greedy")] + \
+        [SimpleNamespace(learner="uniform", pretrain_store=None)]
+    made = []
+    monkeypatch.setattr(experiment_module, "map_trials",
+                        lambda fn, items, *a, **k: made.extend(j.learner for j in items))
+    experiment_module._pretrain_first(SimpleNamespace(experiment="exp2"), jobs, 2, False, None)
+    assert made == ["linucb"]
+    kept.unlink()
+    made.clear()
+    experiment_module._pretrain_first(SimpleNamespace(experiment="exp2"), jobs, 2, False, None)
+    assert made == ["greedy", "linucb"]
+
+
 def test_the_posthoc_learner_loads_linucbs_stored_pretraining_and_full_fits_share_one(tmp_path):
     from biteband_sim.online import experiment as experiment_module
     from biteband_sim.online.config import exp2_config
