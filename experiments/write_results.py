@@ -6,8 +6,8 @@
 Every figure in RESULTS.md is read from the run folders; nothing is typed in by hand. Per run the
 script reads ``summary.json`` and ``config.json`` and, when the folder has it,
 ``attempts.parquet``, from which it counts the learners' choices (``choices.json``). It copies
-``summary.json``, ``config.json``, ``choices.json`` and the PNG figures to
-``<out>/results/<run name>/``, so the published folder is itself a run folder this script can
+``summary.json``, ``config.json`` (machine paths taken out, as below), ``choices.json`` and the
+PNG figures to ``<out>/results/<run name>/``, so the published folder is itself a run folder this script can
 read again: ``--run experiments/results/exp1_n30`` rewrites the same RESULTS.md without the
 (large, unshipped) attempts tables.
 
@@ -133,6 +133,24 @@ def portable_command(command: str, run_name: str) -> str:
     return shlex.join(out)
 
 
+REPO = Path(__file__).resolve().parents[1]
+
+
+def portable_document(value: Any, run_name: str, repo: Path = REPO) -> Any:
+    """A run document (parsed JSON) with machine paths taken out: an absolute path inside the
+    repository becomes relative to it, any other its last component, and a ``"command"``
+    string goes through ``portable_command``."""
+    if isinstance(value, dict):
+        return {k: portable_command(v, run_name) if k == "command" and isinstance(v, str)
+                else portable_document(v, run_name, repo) for k, v in value.items()}
+    if isinstance(value, list):
+        return [portable_document(v, run_name, repo) for v in value]
+    if isinstance(value, str) and value.startswith("/") and not any(c.isspace() for c in value):
+        path = Path(value)
+        return path.relative_to(repo).as_posix() if path.is_relative_to(repo) else path.name
+    return value
+
+
 def count_choices(rows: list[dict[str, Any]], best_sets: dict[str, list[str]]) -> dict[str, Any]:
     """What the learners chose, counted from the attempts table's rows.
 
@@ -206,7 +224,8 @@ def publish(run: dict[str, Any], out: Path) -> list[str]:
         figures.append(f"results/{run['name']}/{png.name}")
     if not same:
         for name in RUN_FILES:
-            shutil.copy2(src / name, dest / name)
+            doc = portable_document(json.loads((src / name).read_text()), run["name"])
+            (dest / name).write_text(json.dumps(doc, indent=1) + "\n")
         if run["choices"] is not None:
             (dest / CHOICES).write_text(json.dumps(run["choices"], indent=1) + "\n")
     return figures

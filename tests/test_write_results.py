@@ -116,6 +116,18 @@ def test_a_given_command_is_made_portable_too():
                     "exp1_n30") == "MUJOCO_GL=egl biteband exp1 --out=runs/exp1_n30 --checkpoint a.pt"
 
 
+def test_published_documents_name_no_machine_path(tmp_path):
+    s = _script()
+    repo = tmp_path / "repo"
+    doc = {"best_sets": str(repo / "biteband_sim" / "data" / "b.json"),
+           "inputs": [{"path": "/scratch/m/a.pt", "sha256": "ab"}, "an /abs path in a sentence"],
+           "command": "biteband exp1 --out /scratch/runs/x --seeds 2", "n": 3}
+    assert s.portable_document(doc, "x", repo) == {
+        "best_sets": "biteband_sim/data/b.json",
+        "inputs": [{"path": "a.pt", "sha256": "ab"}, "an /abs path in a sentence"],
+        "command": "biteband exp1 --out runs/x --seeds 2", "n": 3}
+
+
 def test_the_published_folder_writes_the_same_results_again(run_folder, tmp_path):
     out = tmp_path / "out"
     first = _write(run_folder, out)
