@@ -6,7 +6,8 @@ every logged food outside the schedule; so the model never saw the food it is te
 fit (``bandit.fit_haptic_model``, default ``HapticModelConfig``) is cached per process.
 
 A logged data set exported from an attempt data set collected before the haptic columns (the
-shipped ones) has no haptic features: the learner is refused in one line.
+shipped ones have them since the generation of 21 Dec 2026) has no haptic features: the
+learner is refused in one line.
 """
 
 from __future__ import annotations
