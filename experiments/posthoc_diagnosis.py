@@ -73,26 +73,29 @@ def predicted_losses(model: HapticModel, rows: Any, food: str) -> np.ndarray:
                     for a, h in zip(mine.action, mine.haptic)], axis=0)
 
 
-def signatures(data: LoggedDataset, actions: Sequence[int]) -> dict[str, np.ndarray]:
-    """Each logged food's mean standardized haptic features over its rows logged with one of
-    ``actions``. (H,) per food"""
+def _standardizer(data: LoggedDataset, actions: Sequence[int]) -> tuple[np.ndarray, ...]:
+    """The rows logged with one of ``actions`` whose haptic features are known: their
+    features (m, H), foods (m,), and the features' mean and scale (H,) over them."""
     assert data.haptic is not None
     known = np.isfinite(data.haptic).all(axis=1) & np.isin(data.action, list(actions))
     h = data.haptic[known]
-    scale = np.where(h.std(axis=0) > 0, h.std(axis=0), 1.0)
-    z = (h - h.mean(axis=0)) / scale
-    food = data.food[known]
+    scale = h.std(axis=0)
+    return h, data.food[known], h.mean(axis=0), np.where(scale > 0, scale, 1.0)
+
+
+def signatures(data: LoggedDataset, actions: Sequence[int]) -> dict[str, np.ndarray]:
+    """Each logged food's mean standardized haptic features over its rows logged with one of
+    ``actions``. (H,) per food"""
+    h, food, mean, scale = _standardizer(data, actions)
+    z = (h - mean) / scale
     return {name: z[food == i].mean(axis=0) for i, name in enumerate(data.food_names)
             if (food == i).any()}
 
 
 def _standardize_like(data: LoggedDataset, actions: Sequence[int],
                       haptic: np.ndarray) -> np.ndarray:
-    assert data.haptic is not None
-    known = np.isfinite(data.haptic).all(axis=1) & np.isin(data.action, list(actions))
-    h = data.haptic[known]
-    scale = np.where(h.std(axis=0) > 0, h.std(axis=0), 1.0)
-    return (haptic - h.mean(axis=0)) / scale
+    _, _, mean, scale = _standardizer(data, actions)
+    return (haptic - mean) / scale
 
 
 def loss_table(data: LoggedDataset) -> dict[str, np.ndarray]:
