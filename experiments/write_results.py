@@ -40,6 +40,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from biteband_sim.atomic import write_text_atomic
+
 RUN_FILES = ("summary.json", "config.json")
 CHOICES = "choices.json"
 ACTION_NAMES = ("VS-0", "VS-90", "TV-0", "TV-90", "TA-0", "TA-90")  # ids 0..5 (actions.py)
@@ -225,9 +227,9 @@ def publish(run: dict[str, Any], out: Path) -> list[str]:
     if not same:
         for name in RUN_FILES:
             doc = portable_document(json.loads((src / name).read_text()), run["name"])
-            (dest / name).write_text(json.dumps(doc, indent=1) + "\n")
+            write_text_atomic(dest / name, json.dumps(doc, indent=1) + "\n")
         if run["choices"] is not None:
-            (dest / CHOICES).write_text(json.dumps(run["choices"], indent=1) + "\n")
+            write_text_atomic(dest / CHOICES, json.dumps(run["choices"], indent=1) + "\n")
     return figures
 
 
@@ -467,9 +469,7 @@ def main(argv: list[str] | None = None) -> int:
         raw = args.command[i] if args.command is not None else run["config"].get("command")
         commands.append(portable_command(raw, run["name"]) if raw else "not recorded")
     figures = [publish(run, out) for run in runs]
-    tmp = out / "RESULTS.md.tmp"
-    tmp.write_text(render(runs, commands, figures, args.preamble.strip()))
-    tmp.replace(out / "RESULTS.md")
+    write_text_atomic(out / "RESULTS.md", render(runs, commands, figures, args.preamble.strip()))
     print(out / "RESULTS.md")
     return 0
 
